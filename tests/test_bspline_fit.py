@@ -209,11 +209,19 @@ def test_closed_interpolation_matches_scipy_periodic(
     np.testing.assert_array_equal(curve.knots, ref.t)
     np.testing.assert_allclose(curve.control_points, ref.c, rtol=0,
                                atol=1e-12 * np.abs(ref.c).max())
-    # C^(p-1) where it closes
+    # C^(p-1) where it closes, to the rounding of the k-th derivative: its control points
+    # are k levels of differences, each multiplied by (p - l) / (knot span), so a rounding
+    # of eps |c| in the net grows to about 2^k p! / (p - k)! eps |c| / h_min^k (hypothesis
+    # found a chord-length case with a short span where the 4th derivative's rounding is
+    # 4e-6 of a value of 1e3)
+    spans = np.diff(curve.knots)
+    h_min = spans[spans > 0].min()
+    c_max = np.abs(curve.control_points).max()
     for k in range(degree):
         a, b = curve(0.0, nu=k), curve(1.0, nu=k)
         scale = np.abs(curve(np.linspace(0, 1, 64), nu=k)).max()
-        np.testing.assert_allclose(a, b, rtol=0, atol=1e-9 * scale)
+        rounding = 16 * EPS * c_max * 2**k * math.perm(degree, k) / h_min**k
+        np.testing.assert_allclose(a, b, rtol=0, atol=max(1e-9 * scale, rounding))
 
 
 def test_closed_linear_is_the_closed_polygon() -> None:
