@@ -38,6 +38,7 @@ from collections.abc import Callable  # noqa: E402
 
 import numpy as np  # noqa: E402
 
+from casteljau import _jit  # noqa: E402
 from casteljau.geometry import PRESETS, bezier_lengths  # noqa: E402
 
 
@@ -176,11 +177,29 @@ def lengths(args: argparse.Namespace) -> None:
 
     print(f"arc length of {N:,} random cubic Bezier curves in [0, 1]^2")
     print(f"accuracy: largest relative error on {len(sample)} curves against mpmath\n")
+    compiled = _jit.enabled()
+    start = time.perf_counter()
+    bezier_lengths(P[:4])  # numba: compiled, or loaded from its cache, out of the timings
+    if compiled:
+        print(f"compiled kernels (numba): on; first call {time.perf_counter() - start:.2f} s "
+              "(compiling, or loading the cached machine code)")
+    else:
+        print("compiled kernels (numba): off (not installed, or CASTELJAU_JIT=0): numpy only")
     rows = []
     for tol in args.tolerances:
         seconds = best_of(lambda tol=tol: bezier_lengths(P, tol=tol), args.repeat)
         rows.append((f"casteljau bezier_lengths(tol={tol:g})", seconds, N,
                      error(bezier_lengths(sample, tol=tol)), tol))
+    numpy_only = []
+    if compiled:
+        _jit.ENABLED = False
+        try:
+            for tol in (1e-12,):
+                seconds = best_of(lambda tol=tol: bezier_lengths(P, tol=tol), args.repeat)
+                numpy_only.append((f"  the same, numpy only (tol={tol:g})", seconds, N,
+                                   error(bezier_lengths(sample, tol=tol)), tol))
+        finally:
+            _jit.ENABLED = True
     peers = []
     bezier_peer(P[:5])  # imports and first-call costs out of the timings
     splines_peer(P[:2])
@@ -191,7 +210,7 @@ def lengths(args: argparse.Namespace) -> None:
     seconds = best_of(lambda: splines_peer(P[:ns]), 1) * N / ns
     peers.append(("splines UnitSpeedAdapter (quad)", seconds, ns, error(splines_peer(sample))))
     print(f"{'method':44s} {'CPU for all':>12s} {'timed on':>9s} {'max rel err':>11s}")
-    for name, seconds, timed, err, *_ in rows + peers:
+    for name, seconds, timed, err, *_ in rows + numpy_only + peers:
         note = "" if timed == N else " (scaled)"
         print(f"{name:44s} {seconds:10.3f} s {timed:9,d} {err:11.1e}{note}")
     print()
@@ -208,6 +227,9 @@ def lengths(args: argparse.Namespace) -> None:
         if default:
             print(f"{'':>{len('ratio vs ' + name)}}  {seconds / default[0][1]:8.1f}x faster "
                   f"at our default tol=1e-12 (error {default[0][3]:.1e})")
+        if numpy_only:
+            print(f"{'':>{len('ratio vs ' + name)}}  {seconds / numpy_only[0][1]:8.1f}x faster "
+                  f"at tol=1e-12 with numpy only (error {numpy_only[0][3]:.1e})")
     print()
 
 

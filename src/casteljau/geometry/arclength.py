@@ -58,7 +58,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .. import _validate
+from .. import _jit, _validate
 from ..algorithms.bernstein import _basis_block, binomials
 from ..algorithms.piecewise import locate
 from ..errors import ParameterError
@@ -707,7 +707,15 @@ class _Planar:
 
     def __init__(self, segments: FloatArray) -> None:
         # segments: (nseg, p + 1, dim) with p <= 3, dim <= 2
-        S = np.asarray(segments, dtype=np.float64)
+        self.S = np.ascontiguousarray(segments, dtype=np.float64)
+        self._factored = False
+
+    def _factor(self) -> None:
+        """The branch points and the factored speed of every segment (numpy path)."""
+        if self._factored:
+            return
+        self._factored = True
+        S = self.S
         p = S.shape[1] - 1
         d = p * np.diff(S, axis=1)  # hodograph (nseg, p, dim)
         z = d[..., 0].astype(np.complex128)
@@ -855,6 +863,29 @@ class _Planar:
             B = np.maximum(a, b)
             sign = np.where(b < a, -1.0, 1.0)
         out = np.empty(M)
+        kernels = _jit.load("casteljau.geometry._arclength_jit")
+        if kernels is not None:
+            fine = tol < _FINE_BELOW
+            kernels.planar_lengths(
+                self.S if M == self.S.shape[0] and np.array_equal(seg, np.arange(M))
+                else self.S[seg],
+                np.ascontiguousarray(A, dtype=np.float64),
+                np.ascontiguousarray(B, dtype=np.float64),
+                tol,
+                _Y,
+                KRONROD,
+                GAUSS,
+                _FINE_GRADES if fine else _GRADES,
+                _FINE_RATIO if fine else _RATIO,
+                _LEVELS,
+                _NEAR,
+                _SAFETY,
+                _FAR,
+                MAX_DEPTH,
+                out,
+            )
+            return out if sign is None else sign * out
+        self._factor()
         for first in range(0, M, _TASK_BLOCK):
             last = min(first + _TASK_BLOCK, M)
             out[first:last] = self._block(seg[first:last], A[first:last], B[first:last], tol)
