@@ -25,6 +25,10 @@ test suite does). Two cases:
 2. the 32 bicubic patches of the Utah teapot on a 64 x 64 grid each, points *and* unit
    normals (target: at least 3x faster than splipy).
 
+Where numba is installed (``casteljau[fast]``), the grid takes the compiled kernel of
+:mod:`casteljau.algorithms._tensor_jit`; the table also times the numpy-only path (BLAS),
+as ``CASTELJAU_JIT=0`` would run it. BLAS is pinned to one thread (see below).
+
 Every timing is the best of several repeats, the contenders called in turn so that on a
 shared machine they see the same load; both the wall time (``time.perf_counter``) and the
 process CPU time (``time.process_time``, which does not count time the scheduler gave to
@@ -35,19 +39,27 @@ to import are skipped.
 
 from __future__ import annotations
 
-import argparse
 import os
-import resource
-import subprocess
-import sys
-import time
-from collections.abc import Callable
 
-import numpy as np
+# BLAS pinned to one thread (before numpy is imported), as in benchmarks/geometry.py: every
+# contender here runs on one core, and OpenBLAS's idle worker threads, which spin for a
+# while after each multithreaded call, would otherwise take the second core from whichever
+# contender runs next. Override with OPENBLAS_NUM_THREADS.
+for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")
 
-from casteljau import BezierSurface
-from casteljau.algorithms import tensor
-from casteljau.datasets import teapot
+import argparse  # noqa: E402
+import resource  # noqa: E402
+import subprocess  # noqa: E402
+import sys  # noqa: E402
+import time  # noqa: E402
+from collections.abc import Callable  # noqa: E402
+
+import numpy as np  # noqa: E402
+
+from casteljau import BezierSurface, _jit  # noqa: E402
+from casteljau.algorithms import tensor  # noqa: E402
+from casteljau.datasets import teapot  # noqa: E402
 
 
 def best(fn: Callable[[], object], repeat: int) -> float:
@@ -134,15 +146,31 @@ def grid_case(m: int, repeat: int, geomdl_points: int) -> None:
     # back the same memory each time, to the contenders alike); first as repeated calls
     # (the block is still in the last-level cache from the call before: the output is
     # 24 MB, a server's L3 is often 32 MB), then with the caches flushed before each call
+    compiled = _jit.enabled()
+    start = time.perf_counter()
+    surface.evaluate_grid(u[:9], u[:9])  # numba: compiled or loaded from its cache, untimed
+    if compiled:
+        print(f"compiled kernels (numba): on; first call {time.perf_counter() - start:.2f} s")
+    else:
+        print("compiled kernels (numba): off (not installed, or CASTELJAU_JIT=0): numpy only")
+
+    def numpy_only() -> object:
+        _jit.ENABLED = False
+        try:
+            return surface.evaluate_grid(u, u)
+        finally:
+            _jit.ENABLED = compiled
+
     contenders: list[Callable[[], object]] = [
         lambda: surface.evaluate_grid(u, u),
         write_array(shape),
         lambda: np.ones(shape),
         lambda: tensor.evaluate_grid(P, bernstein, bernstein),
+        numpy_only,
     ]
     timings = race_all(contenders, repeat)
     (ours, ours_cpu, ours_faults), (write, write_cpu, write_faults) = timings[:2]
-    ones, kernel = timings[2][0], timings[3][0]
+    ones, kernel, numpy_path = timings[2][0], timings[3][0], timings[4][0]
     flush = np.zeros(max(FLUSH_BYTES, 3 * m * m * 3 * 8) // 8)
     cold = race_all(contenders, repeat, flush=flush)
     del flush
@@ -158,6 +186,8 @@ def grid_case(m: int, repeat: int, geomdl_points: int) -> None:
         ("  the same with out= a preallocated array", kernel_out, "raced with the next row"),
         ("  numpy: fill that same preallocated array", write_out, ""),
     ]
+    if compiled:
+        rows.append(("  evaluate_grid with numpy only (BLAS)", numpy_path, "CASTELJAU_JIT=0"))
     reference = surface.evaluate_grid(u, u)
     try:
         from scipy.interpolate import BSpline, NdBSpline
@@ -214,6 +244,12 @@ def grid_case(m: int, repeat: int, geomdl_points: int) -> None:
         f"{c_write_faults:.0f} ({c_ours * 1e3:.3f} ms against {c_write * 1e3:.3f} ms; "
         f"np.ones {cold[2][0] * 1e3:.3f} ms, kernel alone {cold[3][0] * 1e3:.3f} ms)"
     )
+    if compiled:
+        c_numpy = cold[4]
+        print(
+            f"    numpy only (BLAS):          {numpy_path / write:.2f} wall repeated, "
+            f"{c_numpy[0] / c_write:.2f} wall flushed"
+        )
     print(
         f"  kernel alone / fill = {kernel / write:.2f}; "
         f"kernel with out= / fill of the same array = {kernel_out / write_out:.2f}"

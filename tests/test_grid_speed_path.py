@@ -18,6 +18,8 @@
   NURBS surface against the design matrices applied in homogeneous coordinates;
 * the public method hands back the kernel's output array itself (no copy afterwards), and
   the basis rows it uses are the exact Bernstein values.
+
+Every test runs twice, with the compiled kernels (numba, where installed) and with numpy only.
 """
 
 from __future__ import annotations
@@ -30,11 +32,22 @@ import pytest
 import scipy.sparse
 from scipy.interpolate import BSpline, NdBSpline
 
+from casteljau import _jit
 from casteljau.algorithms import bernstein, tensor
 from casteljau.errors import ParameterError
 from casteljau.surfaces import BezierSurface, BSplineSurface, NURBSSurface
 
 EPS = np.finfo(float).eps
+
+
+@pytest.fixture(autouse=True, params=["compiled", "numpy"])
+def path(request: pytest.FixtureRequest, monkeypatch: pytest.MonkeyPatch) -> str:
+    """Every test twice: with the compiled kernels (where numba is installed) and with
+    numpy only (BLAS), the two paths of ``evaluate_grid``."""
+    if request.param == "compiled" and not _jit.available():
+        pytest.skip("numba is not installed")
+    monkeypatch.setattr(_jit, "ENABLED", request.param == "compiled")
+    return str(request.param)
 
 
 def integer_case(
@@ -209,15 +222,17 @@ def test_read_only_out() -> None:
 
 # ---------------------------------------------------------------------- the public method
 def test_surface_method_returns_the_kernel_output_itself(monkeypatch: pytest.MonkeyPatch) -> None:
-    """No copy after the kernel: the array ``tensor.evaluate_grid`` wrote is the result."""
+    """No copy after the kernel: the array the kernel wrote is the result (with numba,
+    ``tensor.bezier_grid_compiled``; with numpy only, ``tensor.evaluate_grid``)."""
     made: list[np.ndarray] = []
-    kernel = tensor.evaluate_grid
+    name = "bezier_grid_compiled" if _jit.enabled() else "evaluate_grid"
+    kernel = getattr(tensor, name)
 
     def spy(*args: object, **kwargs: object) -> np.ndarray:
-        made.append(kernel(*args, **kwargs))  # type: ignore[arg-type]
+        made.append(kernel(*args, **kwargs))
         return made[-1]
 
-    monkeypatch.setattr(tensor, "evaluate_grid", spy)
+    monkeypatch.setattr(tensor, name, spy)
     rng = np.random.default_rng(7)
     surface = BezierSurface(rng.normal(size=(4, 4, 3)))
     G = surface.evaluate_grid(np.linspace(0, 1, 301), np.linspace(0, 1, 200))

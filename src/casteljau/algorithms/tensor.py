@@ -42,6 +42,7 @@ import numpy as np
 import scipy.sparse
 from numpy.typing import NDArray
 
+from .. import _jit
 from . import bernstein as _bern
 from . import bspline as _bs
 
@@ -260,6 +261,20 @@ def evaluate_grid(
     width = mv * dim
     result = np.empty(shape) if out is None else _grid_out(out, shape)
     target = result.reshape(nb, mu, width)
+    kernels = None
+    if n_u <= 4 and not scipy.sparse.issparse(Bu) and not scipy.sparse.issparse(Bv):
+        kernels = _jit.load("casteljau.algorithms._tensor_jit")
+    if kernels is not None:
+        # compiled (numba): W[b, i, (v, d)] = sum_j Bv[v, j] P[b, i, j, d], C-contiguous,
+        # then out[b] = Bu @ W[b] written once from registers (:mod:`._tensor_jit`);
+        # a net of fewer than 4 rows is padded with zero rows
+        W = np.matmul(np.asarray(Bv, dtype=np.float64), flat).reshape(nb, n_u, width)
+        A = np.ascontiguousarray(Bu, dtype=np.float64)
+        if n_u < 4:
+            W = np.concatenate([W, np.zeros((nb, 4 - n_u, width))], axis=1)
+            A = np.concatenate([A, np.zeros((mu, 4 - n_u))], axis=1)
+        kernels.grid_rows4(A, W, target)
+        return result
     if scipy.sparse.issparse(Bv):
         # W[b, i, (v, d)] = sum_j Bv[v, j] P[b, i, j, d]
         cols = flat.transpose(2, 0, 1, 3).reshape(n_v, nb * n_u * dim)
@@ -276,6 +291,33 @@ def evaluate_grid(
     else:
         _grid_rows(np.asarray(Bu, dtype=np.float64), W2, target)
     return result
+
+
+def bezier_grid_compiled(net: FloatArray, u: FloatArray, v: FloatArray) -> FloatArray | None:
+    """Bezier patches of degrees at most 3 on the grid ``u x v`` by the compiled kernel
+    (:func:`._tensor_jit.bezier_grid`: bases, contraction and product in one call, for
+    the least overhead on large grids), or ``None`` where it does not apply (numba not
+    enabled, a degree above 3). The same values as :func:`evaluate_grid` with
+    :func:`bernstein_rows`, to rounding (the basis bit for bit).
+
+    net : ndarray, shape (..., n_u, n_v, dim); u : (m_u,); v : (m_v,), float64.
+    """
+    P = np.asarray(net, dtype=np.float64)
+    n_u, n_v, dim = P.shape[-3:]
+    if n_u > 4 or n_v > 4:
+        return None
+    kernels = _jit.load("casteljau.algorithms._tensor_jit")
+    if kernels is None:
+        return None
+    batch = P.shape[:-3]
+    out = np.empty(batch + (u.shape[0], v.shape[0], dim))
+    kernels.bezier_grid(
+        np.ascontiguousarray(P.reshape((-1, n_u, n_v, dim))),
+        np.ascontiguousarray(u, dtype=np.float64),
+        np.ascontiguousarray(v, dtype=np.float64),
+        out.reshape(-1, u.shape[0], v.shape[0] * dim),
+    )
+    return out
 
 
 def _grid_out(out: Any, shape: tuple[int, ...]) -> FloatArray:

@@ -19,7 +19,7 @@ from __future__ import annotations
 
 from abc import ABC, abstractmethod
 from collections.abc import Callable
-from typing import TYPE_CHECKING, Any, TypeVar
+from typing import TYPE_CHECKING, Any, ClassVar, TypeVar
 
 import numpy as np
 import scipy.sparse
@@ -60,6 +60,10 @@ class Surface(documents.Documented, ABC):
     _weights: FloatArray | None
     _degree_u: int
     _degree_v: int
+    #: True where the basis is Bernstein's (complete rows): grids of degree <= 3 may take
+    #: the compiled kernel :func:`~casteljau.algorithms.tensor.bezier_grid_compiled`
+    _bezier: ClassVar[bool] = False
+
     # ------------------------------------------------------------------ properties
     @property
     def control_points(self) -> FloatArray:
@@ -276,6 +280,10 @@ class Surface(documents.Documented, ABC):
         """
         k, l = _orders(nu)
         uu, vv = self._grid_parameters(u, v, extrapolate)
+        if self._weights is None and k == 0 and l == 0 and self._bezier:
+            fast = _tensor.bezier_grid_compiled(self._control_points, uu, vv)
+            if fast is not None:
+                return fast
         if self._weights is None:
             return _tensor.evaluate_grid(
                 self._control_points, self._matrix(0, uu, k), self._matrix(1, vv, l)

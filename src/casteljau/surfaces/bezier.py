@@ -58,6 +58,7 @@ class BezierSurface(Surface):
     """
 
     doc_type = "bezier_surface"
+    _bezier = True
 
     def __init__(self, control_points: ArrayLike, weights: ArrayLike | None = None) -> None:
         P = _validate.control_points(control_points, "control_points", min_points=2, ndim=3)

@@ -245,6 +245,10 @@ class BezierPatches:
         k, l = _orders(nu)
         uu, vv = self._grid_parameters(u, v)
         p, q = self.degree
+        if self._weights is None and k == 0 and l == 0:
+            fast = _tensor.bezier_grid_compiled(self._control_points, uu, vv)
+            if fast is not None:
+                return fast
         if self._weights is None:
             return _tensor.evaluate_grid(
                 self._control_points,
