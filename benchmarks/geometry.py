@@ -4,7 +4,9 @@
     uv run python benchmarks/geometry.py --quick    # a smoke run (seconds)
 
 Lengths: ``casteljau.geometry.bezier_lengths`` (the public batch entry point: one vectorized
-call for all curves; planar cubics take its exact-branch-point fast path) against
+call for all curves; planar cubics take its exact-branch-point fast path; with numba
+installed, the compiled kernels are loaded first by ``casteljau.load_compiled_kernels()``,
+its time reported, and the numpy-only path is timed too) against
 ``bezier`` (``bezier.Curve(nodes, degree=3).length``: QUADPACK per curve, compiled) and
 ``splines`` (``splines.UnitSpeedAdapter`` over a ``splines.Monomial`` cubic: scipy's
 ``quad`` per curve with a Python speed callback). The peers run on a subset of the curves
@@ -38,6 +40,7 @@ from collections.abc import Callable  # noqa: E402
 
 import numpy as np  # noqa: E402
 
+import casteljau  # noqa: E402
 from casteljau import _jit  # noqa: E402
 from casteljau.geometry import PRESETS, bezier_lengths  # noqa: E402
 
@@ -177,12 +180,12 @@ def lengths(args: argparse.Namespace) -> None:
 
     print(f"arc length of {N:,} random cubic Bezier curves in [0, 1]^2")
     print(f"accuracy: largest relative error on {len(sample)} curves against mpmath\n")
-    compiled = _jit.enabled()
     start = time.perf_counter()
-    bezier_lengths(P[:4])  # numba: compiled, or loaded from its cache, out of the timings
+    compiled = casteljau.load_compiled_kernels()  # out of the timings, but reported
     if compiled:
-        print(f"compiled kernels (numba): on; first call {time.perf_counter() - start:.2f} s "
-              "(compiling, or loading the cached machine code)")
+        print(f"compiled kernels (numba): loaded by casteljau.load_compiled_kernels() in "
+              f"{time.perf_counter() - start:.2f} s (importing numba, then compiling or "
+              "loading the cached machine code)")
     else:
         print("compiled kernels (numba): off (not installed, or CASTELJAU_JIT=0): numpy only")
     rows = []
@@ -192,19 +195,19 @@ def lengths(args: argparse.Namespace) -> None:
                      error(bezier_lengths(sample, tol=tol)), tol))
     numpy_only = []
     if compiled:
-        _jit.ENABLED = False
+        saved, _jit.MODE = _jit.MODE, "off"
         try:
             for tol in (1e-12,):
                 seconds = best_of(lambda tol=tol: bezier_lengths(P, tol=tol), args.repeat)
                 numpy_only.append((f"  the same, numpy only (tol={tol:g})", seconds, N,
                                    error(bezier_lengths(sample, tol=tol)), tol))
         finally:
-            _jit.ENABLED = True
+            _jit.MODE = saved
     peers = []
     bezier_peer(P[:5])  # imports and first-call costs out of the timings
     splines_peer(P[:2])
     nb = min(args.bezier_subset, N)
-    seconds = best_of(lambda: bezier_peer(P[:nb]), 1) * N / nb
+    seconds = best_of(lambda: bezier_peer(P[:nb]), 3) * N / nb
     peers.append(("bezier Curve.length (QUADPACK)", seconds, nb, error(bezier_peer(sample))))
     ns = min(args.splines_subset, N)
     seconds = best_of(lambda: splines_peer(P[:ns]), 1) * N / ns
@@ -309,7 +312,7 @@ def main(argv: list[str] | None = None) -> int:
         args.curves, args.sample, args.bezier_subset, args.splines_subset = (
             100_000, 100, 10_000, 300
         )
-        args.easings, args.python_subset, args.repeat, args.hard = 1_000_000, 100_000, 3, 400
+        args.easings, args.python_subset, args.repeat, args.hard = 1_000_000, 100_000, 7, 400
         args.tolerances = [1e-8, 1e-10, 1e-12]
     print(f"python {platform.python_version()}, numpy {np.__version__}, "
           f"{platform.processor() or platform.machine()}, "

@@ -25,8 +25,9 @@ test suite does). Two cases:
 2. the 32 bicubic patches of the Utah teapot on a 64 x 64 grid each, points *and* unit
    normals (target: at least 3x faster than splipy).
 
-Where numba is installed (``casteljau[fast]``), the grid takes the compiled kernel of
-:mod:`casteljau.algorithms._tensor_jit`; the table also times the numpy-only path (BLAS),
+Where numba is installed (``casteljau[fast]``), the compiled kernels are loaded first
+(``casteljau.load_compiled_kernels()``, its time reported) and the grid takes the kernel
+of :mod:`casteljau.algorithms._tensor_jit`; the table also times the numpy-only path (BLAS),
 as ``CASTELJAU_JIT=0`` would run it. BLAS is pinned to one thread (see below).
 
 Every timing is the best of several repeats, the contenders called in turn so that on a
@@ -57,6 +58,7 @@ from collections.abc import Callable  # noqa: E402
 
 import numpy as np  # noqa: E402
 
+import casteljau  # noqa: E402
 from casteljau import BezierSurface, _jit  # noqa: E402
 from casteljau.algorithms import tensor  # noqa: E402
 from casteljau.datasets import teapot  # noqa: E402
@@ -146,20 +148,21 @@ def grid_case(m: int, repeat: int, geomdl_points: int) -> None:
     # back the same memory each time, to the contenders alike); first as repeated calls
     # (the block is still in the last-level cache from the call before: the output is
     # 24 MB, a server's L3 is often 32 MB), then with the caches flushed before each call
-    compiled = _jit.enabled()
     start = time.perf_counter()
-    surface.evaluate_grid(u[:9], u[:9])  # numba: compiled or loaded from its cache, untimed
+    compiled = casteljau.load_compiled_kernels()  # out of the timings, but reported
     if compiled:
-        print(f"compiled kernels (numba): on; first call {time.perf_counter() - start:.2f} s")
+        print(f"compiled kernels (numba): loaded by casteljau.load_compiled_kernels() in "
+              f"{time.perf_counter() - start:.2f} s")
     else:
         print("compiled kernels (numba): off (not installed, or CASTELJAU_JIT=0): numpy only")
+    mode = _jit.MODE
 
     def numpy_only() -> object:
-        _jit.ENABLED = False
+        _jit.MODE = "off"
         try:
             return surface.evaluate_grid(u, u)
         finally:
-            _jit.ENABLED = compiled
+            _jit.MODE = mode
 
     contenders: list[Callable[[], object]] = [
         lambda: surface.evaluate_grid(u, u),
@@ -281,6 +284,7 @@ def grid_fresh_case(m: int, repeat: int) -> None:
         argv = [sys.executable, __file__, "--fresh-memory", str(m), str(repeat)]
         subprocess.run(argv, env=env, check=True)
         return
+    casteljau.load_compiled_kernels()  # as in the parent: out of the timings
     surface, u, shape = grid_setup(m)
     timings = race_all([lambda: surface.evaluate_grid(u, u), write_array(shape)], repeat)
     (ours, ours_cpu, ours_faults), (write, write_cpu, write_faults) = timings

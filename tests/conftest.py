@@ -5,6 +5,12 @@ Mesa's EGL chooses its platform when the first display is opened. The GL tests c
 headless compatibility context through EGL on Mesa's surfaceless platform
 (``casteljau.gl._context``), so both variables must be set before any test module imports
 PyOpenGL; ``setdefault`` keeps a value the caller set on purpose.
+
+``CASTELJAU_JIT=1``: where numba is installed, every call takes the compiled kernels, so
+that the whole suite checks them against its oracles (a library user gets them for large
+calls or after ``casteljau.load_compiled_kernels()``; see ``casteljau._jit``). The numpy
+path is checked by ``test_jit.py`` and ``test_grid_speed_path.py`` in the same run, and
+``CASTELJAU_JIT=0 uv run pytest`` runs the whole suite on numpy only.
 """
 
 from __future__ import annotations
@@ -13,3 +19,4 @@ import os
 
 os.environ.setdefault("PYOPENGL_PLATFORM", "egl")
 os.environ.setdefault("EGL_PLATFORM", "surfaceless")
+os.environ.setdefault("CASTELJAU_JIT", "1")

@@ -46,7 +46,7 @@ def path(request: pytest.FixtureRequest, monkeypatch: pytest.MonkeyPatch) -> str
     numpy only (BLAS), the two paths of ``evaluate_grid``."""
     if request.param == "compiled" and not _jit.available():
         pytest.skip("numba is not installed")
-    monkeypatch.setattr(_jit, "ENABLED", request.param == "compiled")
+    monkeypatch.setattr(_jit, "MODE", "on" if request.param == "compiled" else "off")
     return str(request.param)
 
 

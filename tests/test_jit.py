@@ -1,7 +1,8 @@
 """The optional compiled kernels (numba) against the numpy reference and independent oracles.
 
-Where numba is installed the library uses the compiled kernels by default, so the rest of the
-suite (mpmath lengths, closed forms, scipy and peers) already checks them. This file checks
+Where numba is installed the suite runs with ``CASTELJAU_JIT=1`` (``conftest.py``): every call
+takes the compiled kernels, so the rest of the suite (mpmath lengths, closed forms, scipy and
+peers) already checks them. This file checks
 that the two paths agree on inputs chosen to stress the decisions the planar arc-length rule
 takes (cusps, turn-backs, coincident points, degree drops, sub-intervals and reversed ones,
 every tolerance regime), reruns the mpmath tests of ``test_arclength`` with numpy only, and
@@ -27,29 +28,63 @@ needs_numba = pytest.mark.skipif(not _jit.available(), reason="numba is not inst
 
 def both(fn, *args, **kwargs):
     """``fn(*args, **kwargs)`` with the compiled kernels, then with numpy only."""
-    saved = _jit.ENABLED
+    saved = _jit.MODE
     try:
-        _jit.ENABLED = True
+        _jit.MODE = "on"
         compiled = fn(*args, **kwargs)
-        _jit.ENABLED = False
+        _jit.MODE = "off"
         reference = fn(*args, **kwargs)
     finally:
-        _jit.ENABLED = saved
+        _jit.MODE = saved
     return compiled, reference
 
 
 # ---------------------------------------------------------------------- switches
-def test_switches() -> None:
-    env = dict(os.environ, CASTELJAU_JIT="0")
-    code = "from casteljau import _jit; print(_jit.enabled())"
-    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True)
-    assert out.returncode == 0 and out.stdout.strip() == "False"
+def _run(code: str, **env: str) -> str:
+    environ = {k: v for k, v in os.environ.items() if k != "CASTELJAU_JIT"}
+    environ.update(env)
+    out = subprocess.run([sys.executable, "-c", code], env=environ, capture_output=True,
+                         text=True, check=True)
+    return out.stdout.strip()
+
+
+def test_mode_from_environment() -> None:
+    code = "from casteljau import _jit; print(_jit.MODE, _jit.enabled() == _jit.available())"
+    assert _run(code, CASTELJAU_JIT="0") == "off False" or not _jit.available()
+    assert _run(code, CASTELJAU_JIT="off").startswith("off")
+    assert _run(code, CASTELJAU_JIT="1") == "on True"
+    assert _run(code) == "auto True"
+
+
+@needs_numba
+def test_auto_mode_loads_only_when_worth_it() -> None:
+    # small calls stay on numpy and never import numba; a call over the threshold loads
+    # the kernel; load_compiled_kernels() loads them all
+    code = """
+import sys
+import numpy as np
+import casteljau as cj
+from casteljau.geometry import arclength
+P = np.random.default_rng(0).random((50, 4, 2))
+cj.geometry.bezier_lengths(P)
+cj.BezierSurface(np.ones((4, 4, 3))).evaluate_grid(np.linspace(0, 1, 99), np.linspace(0, 1, 99))
+print("numba" in sys.modules)
+arclength._JIT_THRESHOLD = 50
+cj.geometry.bezier_lengths(P)
+print(sorted(cj._jit._LOADED))
+print(cj.load_compiled_kernels(), sorted(cj._jit._LOADED) == sorted(cj._jit.MODULES))
+"""
+    lines = _run(code).splitlines()
+    assert lines == ["False", "['casteljau.geometry._arclength_jit']", "True True"]
 
 
 def test_without_numba(monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.setattr(_jit, "_AVAILABLE", False)
+    monkeypatch.setattr(_jit, "_LOADED", {})
+    monkeypatch.setattr(_jit, "MODE", "on")
     assert not _jit.enabled()
-    assert _jit.load("casteljau.geometry._arclength_jit") is None
+    assert _jit.kernels("casteljau.geometry._arclength_jit", 1e9, 0) is None
+    assert not _jit.load_compiled_kernels()
 
     def f(x: float) -> float:
         return x
@@ -130,7 +165,7 @@ def test_planar_lengths_of_curves_match_numpy() -> None:
     ids=lambda f: f.__name__,
 )
 def test_numpy_path_against_mpmath(test, monkeypatch: pytest.MonkeyPatch) -> None:
-    monkeypatch.setattr(_jit, "ENABLED", False)
+    monkeypatch.setattr(_jit, "MODE", "off")
     test()
 
 

@@ -15,6 +15,7 @@ from . import (
     representations,
     tessellate,
 )
+from ._jit import load_compiled_kernels
 from .curves import BezierCurve, BSplineCurve, Curve, NURBSCurve
 from .curves.conics import arc, circle, conic, ellipse
 from .curves.continuity import continuity, enforce_continuity
@@ -77,6 +78,7 @@ __all__ = [
     "interpolate",
     "io",
     "knots",
+    "load_compiled_kernels",
     "loft",
     "representations",
     "revolve",

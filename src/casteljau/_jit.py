@@ -8,9 +8,19 @@ beside the numpy one. The numpy version is the reference and the fallback: it is
 runs without numba, and the tests check that both give the same results (and check both
 against independent oracles).
 
-Set the environment variable ``CASTELJAU_JIT=0`` to use numpy only (read at import).
-The kernels are compiled on first use and cached on disk by numba (``cache=True``), so
-the cost of compiling (a second or two per kernel) is paid once per installation.
+Compiled code has a start-up cost: importing numba takes about 0.4 s, and loading a
+kernel from numba's on-disk cache about 0.3 s more (compiling it, the first time after an
+install or upgrade, a few seconds). So a process does not pay it unasked:
+
+* :func:`load_compiled_kernels` (``casteljau.load_compiled_kernels()``) loads them all;
+  from then on every call that has a compiled kernel uses it, whatever its size;
+* until then a call takes its compiled kernel only where it is already loaded, or where
+  the call is big enough that numpy would take longer than loading the kernel (the
+  ``threshold`` a call site passes to :func:`kernels`; the grid kernel has none: a grid
+  is milliseconds, so it waits for :func:`load_compiled_kernels`);
+* the environment variable ``CASTELJAU_JIT`` (read at import) overrides: ``0`` (or
+  ``off``) never uses them, ``1`` (or ``on``) uses them for every call, loading on
+  first use; the default is ``auto``, the rules above.
 """
 
 from __future__ import annotations
@@ -22,14 +32,29 @@ from collections.abc import Callable
 from types import ModuleType
 from typing import Any, TypeVar
 
-__all__ = ["available", "enabled", "load", "njit"]
+__all__ = ["MODULES", "available", "enabled", "kernels", "load_compiled_kernels", "njit"]
 
 F = TypeVar("F", bound=Callable[..., Any])
 
-#: False where ``CASTELJAU_JIT`` is ``0``, ``false``, ``no`` or ``off``; tests switch it
-ENABLED = os.environ.get("CASTELJAU_JIT", "1").strip().lower() not in ("0", "false", "no", "off")
+#: every kernel module, by absolute name; each has a ``warm()`` that compiles (or loads)
+#: its kernels for the argument types the library passes
+MODULES = ("casteljau.geometry._arclength_jit", "casteljau.algorithms._tensor_jit")
+
+
+def _mode(value: str) -> str:
+    value = value.strip().lower()
+    if value in ("0", "false", "no", "off"):
+        return "off"
+    if value in ("1", "true", "yes", "on"):
+        return "on"
+    return "auto"
+
+
+#: "off", "on" or "auto" (see the module docstring); tests switch it
+MODE = _mode(os.environ.get("CASTELJAU_JIT", "auto"))
 
 _AVAILABLE: bool | None = None
+_LOADED: dict[str, ModuleType] = {}
 
 
 def available() -> bool:
@@ -41,24 +66,58 @@ def available() -> bool:
 
 
 def enabled() -> bool:
-    """Whether the compiled kernels are used: numba is installed and not switched off."""
-    return ENABLED and available()
+    """Whether compiled kernels may be used: numba is installed and ``MODE`` is not off."""
+    return MODE != "off" and available()
 
 
-def load(module: str) -> ModuleType | None:
-    """The kernel module ``module`` (absolute name), imported on first use, or ``None``
-    where the compiled kernels are not :func:`enabled`."""
+def _load(module: str) -> ModuleType:
+    found = _LOADED.get(module)
+    if found is None:
+        found = importlib.import_module(module)
+        found.warm()
+        _LOADED[module] = found
+    return found
+
+
+def kernels(module: str, work: float = 0.0, threshold: float | None = None) -> ModuleType | None:
+    """The kernel module ``module`` for a call of size ``work``, or ``None`` for numpy.
+
+    Loaded modules are used for every call; an unloaded one is loaded (compiled on first
+    use, then from numba's cache) where ``MODE`` is ``"on"``, or where ``MODE`` is
+    ``"auto"`` and ``work >= threshold`` (``threshold=None``: never on its own)."""
     if not enabled():
         return None
-    return importlib.import_module(module)
+    found = _LOADED.get(module)
+    if found is not None:
+        return found
+    if MODE == "on" or (threshold is not None and work >= threshold):
+        return _load(module)
+    return None
+
+
+def load_compiled_kernels() -> bool:
+    """Load (and, the first time after an install, compile) every compiled kernel, so
+    that every later call uses them. Returns whether they are in use: ``False`` where
+    numba is not installed or ``CASTELJAU_JIT=0``.
+
+    Costs about 0.7 s with numba's cache warm (most of it importing numba), a few seconds
+    the first time. Worth it for a process that computes many arc lengths or large
+    surface grids; see ``benchmarks/geometry.py`` and ``benchmarks/surfaces.py``.
+    """
+    if not enabled():
+        return False
+    for module in MODULES:
+        _load(module)
+    return True
 
 
 def njit(fn: F | None = None, **options: Any) -> Any:
-    """``numba.njit`` with casteljau's defaults: cached on disk, and IEEE arithmetic
+    """``numba.njit`` with casteljau's defaults: cached on disk, IEEE arithmetic
     (``error_model="numpy"``: a division by zero gives inf or NaN as in numpy, instead
-    of raising). Where numba is not installed, the function is returned as it is (plain
-    Python, never called by the library, since :func:`load` then returns ``None``): the
-    kernel modules stay importable, for doctest collection and for reading."""
+    of raising), and the GIL released. Where numba is not installed, the function is
+    returned as it is (plain Python, never called by the library, since :func:`kernels`
+    then returns ``None``): the kernel modules stay importable, for doctest collection
+    and for reading."""
     if not available():
         return (lambda f: f) if fn is None else fn
     import numba

@@ -136,3 +136,12 @@ def bezier_grid(P: FloatArray, u: FloatArray, v: FloatArray, out: FloatArray) ->
                         acc += Bv[c, j] * P[b, i, j, d]
                     W[b, i, c * dim + d] = acc
     grid_rows4(Bu, W, out)
+
+
+def warm() -> None:
+    """Compile (or load from numba's cache) the kernels for the argument types the library
+    passes (C-contiguous float64 arrays), by one small call each."""
+    A = np.zeros((9, 4))
+    W = np.zeros((1, 4, 6))
+    grid_rows4(A, W, np.empty((1, 9, 6)))
+    bezier_grid(np.zeros((1, 4, 4, 3)), np.zeros(9), np.zeros(2), np.empty((1, 9, 6)))

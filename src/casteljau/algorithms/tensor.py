@@ -263,7 +263,7 @@ def evaluate_grid(
     target = result.reshape(nb, mu, width)
     kernels = None
     if n_u <= 4 and not scipy.sparse.issparse(Bu) and not scipy.sparse.issparse(Bv):
-        kernels = _jit.load("casteljau.algorithms._tensor_jit")
+        kernels = _jit.kernels("casteljau.algorithms._tensor_jit")
     if kernels is not None:
         # compiled (numba): W[b, i, (v, d)] = sum_j Bv[v, j] P[b, i, j, d], C-contiguous,
         # then out[b] = Bu @ W[b] written once from registers (:mod:`._tensor_jit`);
@@ -296,9 +296,9 @@ def evaluate_grid(
 def bezier_grid_compiled(net: FloatArray, u: FloatArray, v: FloatArray) -> FloatArray | None:
     """Bezier patches of degrees at most 3 on the grid ``u x v`` by the compiled kernel
     (:func:`._tensor_jit.bezier_grid`: bases, contraction and product in one call, for
-    the least overhead on large grids), or ``None`` where it does not apply (numba not
-    enabled, a degree above 3). The same values as :func:`evaluate_grid` with
-    :func:`bernstein_rows`, to rounding (the basis bit for bit).
+    the least overhead on large grids), or ``None`` where it does not apply (the compiled
+    kernels not loaded, see :mod:`casteljau._jit`; a degree above 3). The same values as
+    :func:`evaluate_grid` with :func:`bernstein_rows`, to rounding (the basis bit for bit).
 
     net : ndarray, shape (..., n_u, n_v, dim); u : (m_u,); v : (m_v,), float64.
     """
@@ -306,7 +306,7 @@ def bezier_grid_compiled(net: FloatArray, u: FloatArray, v: FloatArray) -> Float
     n_u, n_v, dim = P.shape[-3:]
     if n_u > 4 or n_v > 4:
         return None
-    kernels = _jit.load("casteljau.algorithms._tensor_jit")
+    kernels = _jit.kernels("casteljau.algorithms._tensor_jit")
     if kernels is None:
         return None
     batch = P.shape[:-3]

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import cmath
 import math
+import sys
 
 import numpy as np
 from numpy.typing import NDArray
@@ -63,7 +64,9 @@ def _rule(
     res: FloatArray,
 ) -> None:
     """Kronrod integral and Gauss-Kronrod difference of the factored speed on
-    ``[x - h, x + h]``, into ``res[0]``, ``res[1]``."""
+    ``[x - h, x + h]``, into ``res[0]``, ``res[1]``: one piece, for the refinement
+    (:func:`_rules` is the same rule on all the first pieces of a curve, written to
+    vectorize; calling it for single pieces measured 10-20 % slower overall)."""
     k = 0.0
     g = 0.0
     h0 = h * fs0
@@ -329,3 +332,13 @@ def planar_lengths(
                 sg[top + 1] = g + 1
                 top += 2
         out[n] = total
+
+
+def warm() -> None:
+    """Compile (or load from numba's cache) :func:`planar_lengths` for the argument types
+    the library passes, by one call through its own call site."""
+    from . import arclength
+
+    S = np.array([[[0.0, 0.0], [1.0, 1.0], [0.0, 1.0], [1.0, 0.0]]])
+    arclength._planar_compiled(sys.modules[__name__], S, np.zeros(1), np.ones(1), 1e-12,
+                               np.empty(1))

@@ -863,27 +863,11 @@ class _Planar:
             B = np.maximum(a, b)
             sign = np.where(b < a, -1.0, 1.0)
         out = np.empty(M)
-        kernels = _jit.load("casteljau.geometry._arclength_jit")
+        kernels = _jit.kernels("casteljau.geometry._arclength_jit", M, _JIT_THRESHOLD)
         if kernels is not None:
-            fine = tol < _FINE_BELOW
-            kernels.planar_lengths(
-                self.S if M == self.S.shape[0] and np.array_equal(seg, np.arange(M))
-                else self.S[seg],
-                np.ascontiguousarray(A, dtype=np.float64),
-                np.ascontiguousarray(B, dtype=np.float64),
-                tol,
-                _Y,
-                KRONROD,
-                GAUSS,
-                _FINE_GRADES if fine else _GRADES,
-                _FINE_RATIO if fine else _RATIO,
-                _LEVELS,
-                _NEAR,
-                _SAFETY,
-                _FAR,
-                MAX_DEPTH,
-                out,
-            )
+            whole = M == self.S.shape[0] and np.array_equal(seg, np.arange(M))
+            S = self.S if whole else self.S[seg]
+            _planar_compiled(kernels, S, A, B, tol, out)
             return out if sign is None else sign * out
         self._factor()
         for first in range(0, M, _TASK_BLOCK):
@@ -930,6 +914,37 @@ class _Planar:
             K, d = self._rule(cols, c, hh)
             total += np.bincount(task, weights=K, minlength=M)
         return np.asarray(total, dtype=np.float64)
+
+
+#: intervals from which the compiled planar rule is loaded on its own (numba's import and
+#: cache load, about 0.7 s, is then below the numpy rule's time): see casteljau._jit
+_JIT_THRESHOLD = 300_000
+
+
+def _planar_compiled(
+    kernels: Any, S: FloatArray, A: FloatArray, B: FloatArray, tol: float, out: FloatArray
+) -> None:
+    """:meth:`_Planar.integrate` by the compiled kernel
+    (:func:`._arclength_jit.planar_lengths`, the same rule): ``out`` the integrals over
+    ``[A, B]`` (``A <= B``) of the segments ``S (N, p + 1, dim)``."""
+    fine = tol < _FINE_BELOW
+    kernels.planar_lengths(
+        np.ascontiguousarray(S, dtype=np.float64),
+        np.ascontiguousarray(A, dtype=np.float64),
+        np.ascontiguousarray(B, dtype=np.float64),
+        float(tol),
+        _Y,
+        KRONROD,
+        GAUSS,
+        _FINE_GRADES if fine else _GRADES,
+        _FINE_RATIO if fine else _RATIO,
+        _LEVELS,
+        _NEAR,
+        _SAFETY,
+        _FAR,
+        MAX_DEPTH,
+        out,
+    )
 
 
 # ---------------------------------------------------------------------- the quadrature
