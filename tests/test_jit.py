@@ -2,11 +2,11 @@
 
 Where numba is installed the suite runs with ``CASTELJAU_JIT=1`` (``conftest.py``): every call
 takes the compiled kernels, so the rest of the suite (mpmath lengths, closed forms, scipy and
-peers) already checks them. This file checks
-that the two paths agree on inputs chosen to stress the decisions the planar arc-length rule
-takes (cusps, turn-backs, coincident points, degree drops, sub-intervals and reversed ones,
-every tolerance regime), reruns the mpmath tests of ``test_arclength`` with numpy only, and
-checks the grid kernel against ``einsum`` for every shape it accepts.
+peers) already checks them. This file checks that the two paths agree on inputs chosen to
+stress the decisions the planar arc-length rule takes (cusps, turn-backs, coincident points,
+degree drops, sub-intervals and reversed ones, every tolerance regime), reruns the mpmath
+tests of ``test_arclength`` with numpy only, checks the grid kernels against ``einsum`` and
+scipy for every shape they accept, and checks when the kernels are loaded.
 """
 
 from __future__ import annotations
@@ -50,8 +50,9 @@ def _run(code: str, **env: str) -> str:
 
 def test_mode_from_environment() -> None:
     code = "from casteljau import _jit; print(_jit.MODE, _jit.enabled() == _jit.available())"
-    assert _run(code, CASTELJAU_JIT="0") == "off False" or not _jit.available()
-    assert _run(code, CASTELJAU_JIT="off").startswith("off")
+    # with MODE off, enabled() is False: equal to available() only where numba is absent
+    assert _run(code, CASTELJAU_JIT="0") == f"off {not _jit.available()}"
+    assert _run(code, CASTELJAU_JIT="off") == f"off {not _jit.available()}"
     assert _run(code, CASTELJAU_JIT="1") == "on True"
     assert _run(code) == "auto True"
 
