@@ -295,24 +295,35 @@ def test_derivatives_against_finite_differences(curve, seed) -> None:
     t = t[np.min(np.abs(t[:, None] - U[None, :]), axis=1) > 4 * h]
     if t.size == 0:
         return
+    f = curve.evaluate
+
+    def five_point(nu: int, step: float) -> np.ndarray:
+        return (-f(t + 2 * step, nu - 1) + 8 * f(t + step, nu - 1) - 8 * f(t - step, nu - 1)
+                + f(t - 2 * step, nu - 1)) / (12 * step)
+
     for nu in range(1, min(curve.degree, 3) + 1):
-        f = curve.evaluate
-        fd = (-f(t + 2 * h, nu - 1) + 8 * f(t + h, nu - 1) - 8 * f(t - h, nu - 1)
-              + f(t - 2 * h, nu - 1)) / (12 * h)
+        fd = five_point(nu, h)
         got = curve.evaluate(t, nu)
         # the 5-point formula is exact for polynomials of degree <= 4, so for a polynomial
         # curve only rounding remains: (18/12) / h times the rounding of C^(nu-1), a few ulp
         # of its Bezier coefficients; a rational curve adds the truncation
-        # h^4/30 |C^(nu+4)|, of order (h * 64 p)^4 |C^(nu)| here
+        # h^4/30 |C^(nu+4)|, of order (h * 64 p)^4 |C^(nu)| for moderate weights, and
+        # estimated here from the same formula at h/2 (the error goes like h^4, so that of
+        # the h formula is 16/15 of the difference): hypothesis found weights for which
+        # C^(nu+4) is large enough to exceed the a-priori order. The exact values of
+        # rational derivatives are checked against mpmath in
+        # test_rational_derivatives_a4_2_against_mpmath.
         if curve.is_rational:
-            tol = 1e-6 * (np.abs(got).max() + scale_of(curve)) * GRID
-        else:
-            breaks = np.unique(U[(U >= 0) & (U <= 1)])
-            coeff = max(
-                np.abs(seg.derivative(nu - 1).control_points).max() / width ** (nu - 1)
-                for seg, width in zip(curve.to_bezier_segments(), np.diff(breaks), strict=True)
-            )
-            tol = 16 * (curve.degree + 1) * EPS * coeff / h
+            truncation = 16.0 / 15.0 * np.abs(fd - five_point(nu, h / 2))
+            tol = 1e-6 * (np.abs(got).max() + scale_of(curve)) * GRID + 2.0 * truncation
+            assert np.all(np.abs(got - fd) <= tol), (nu, np.max(np.abs(got - fd) - tol))
+            continue
+        breaks = np.unique(U[(U >= 0) & (U <= 1)])
+        coeff = max(
+            np.abs(seg.derivative(nu - 1).control_points).max() / width ** (nu - 1)
+            for seg, width in zip(curve.to_bezier_segments(), np.diff(breaks), strict=True)
+        )
+        tol = 16 * (curve.degree + 1) * EPS * coeff / h
         np.testing.assert_allclose(got, fd, rtol=0, atol=tol)
 
 
