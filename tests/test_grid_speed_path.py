@@ -44,8 +44,8 @@ EPS = np.finfo(float).eps
 def path(request: pytest.FixtureRequest, monkeypatch: pytest.MonkeyPatch) -> str:
     """Every test twice: with the compiled kernels (where numba is installed) and with
     numpy only (BLAS), the two paths of ``evaluate_grid``."""
-    if request.param == "compiled" and not _jit.available():
-        pytest.skip("numba is not installed")
+    if request.param == "compiled" and not _jit.enabled():
+        pytest.skip("numba is not installed, or CASTELJAU_JIT=0")
     monkeypatch.setattr(_jit, "MODE", "on" if request.param == "compiled" else "off")
     return str(request.param)
 

@@ -23,7 +23,11 @@ from casteljau import BezierPatches, BezierSurface, _jit
 from casteljau.algorithms import tensor
 from casteljau.geometry import bezier_lengths
 
-needs_numba = pytest.mark.skipif(not _jit.available(), reason="numba is not installed")
+#: the tests of the compiled kernels themselves: skipped where numba is not installed or the
+#: run asked for numpy only (``CASTELJAU_JIT=0``)
+needs_numba = pytest.mark.skipif(
+    not _jit.enabled(), reason="numba is not installed, or CASTELJAU_JIT=0"
+)
 
 
 def both(fn, *args, **kwargs):
