@@ -103,6 +103,8 @@ def integer(
     error: type[ValueError] = ParameterError,
 ) -> int:
     """An integer argument (bools and non-integral floats are refused)."""
+    if type(x) is int and (minimum is None or x >= minimum):
+        return x  # the common case, without the ABC check (bool is not type int)
     if isinstance(x, bool) or not isinstance(x, numbers.Integral):
         if isinstance(x, (float, np.floating)) and float(x).is_integer():
             x = int(x)
@@ -127,7 +129,7 @@ def nu(x: Any, name: str = "nu") -> int:
 def parameters(x: ArrayLike, name: str = "t") -> FloatArray:
     """Parameter values: a finite float array of any shape."""
     arr = as_float_array(x, name, ParameterError)
-    if not np.all(np.isfinite(arr)):
+    if not np.isfinite(arr).all():
         raise ParameterError(f"{name} must be finite, got {arr[~np.isfinite(arr)].ravel()[0]}")
     return arr
 
