@@ -11,6 +11,11 @@ that the whole suite checks them against its oracles (a library user gets them f
 calls or after ``casteljau.load_compiled_kernels()``; see ``casteljau._jit``). The numpy
 path is checked by ``test_jit.py`` and ``test_grid_speed_path.py`` in the same run, and
 ``CASTELJAU_JIT=0 uv run pytest`` runs the whole suite on numpy only.
+
+Hypothesis runs derandomized by default (profile ``ci``): the same examples every run, so a
+red run is reproducible and CI does not fail at random on an example no change caused.
+``HYPOTHESIS_PROFILE=explore uv run pytest`` draws new random examples (do that when
+changing a property test or the code it covers, and fix what it finds).
 """
 
 from __future__ import annotations
@@ -20,3 +25,9 @@ import os
 os.environ.setdefault("PYOPENGL_PLATFORM", "egl")
 os.environ.setdefault("EGL_PLATFORM", "surfaceless")
 os.environ.setdefault("CASTELJAU_JIT", "1")
+
+from hypothesis import settings  # noqa: E402
+
+settings.register_profile("ci", derandomize=True)
+settings.register_profile("explore", derandomize=False)
+settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))

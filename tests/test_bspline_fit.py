@@ -20,7 +20,7 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
-from scipy.interpolate import make_interp_spline, make_lsq_spline
+from scipy.interpolate import BSpline, make_interp_spline, make_lsq_spline
 
 from casteljau.algorithms.bspline import design_matrix
 from casteljau.curves import BSplineCurve
@@ -374,9 +374,14 @@ def test_unconstrained_least_squares_matches_scipy(
     w = np.random.default_rng(seed).uniform(0.1, 3, n)
     curve = approximate(D, nc, degree, "chord", w, knot_rule=rule, interpolate_ends=False)
     ref = make_lsq_spline(parameterize(D), D, curve.knots, k=degree, w=np.sqrt(w))
-    # normal equations square the condition number: 1e-10 relative
+    # normal equations square the condition number: the forward error of the solution is
+    # up to cond(A)^2 eps relative (A the weighted design matrix), at least 1e-10 here
+    # (hypothesis found a degree-5 fit with cond 4.6e3 and an error of 1.3e-10)
+    A = BSpline.design_matrix(parameterize(D), curve.knots, degree).toarray()
+    A *= np.sqrt(w)[:, None]
+    bound = max(1e-10, np.linalg.cond(A) ** 2 * EPS)
     np.testing.assert_allclose(curve.control_points, ref.c, rtol=0,
-                               atol=1e-10 * np.abs(ref.c).max())
+                               atol=bound * np.abs(ref.c).max())
 
 
 @settings(max_examples=60, deadline=None)
