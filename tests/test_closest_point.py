@@ -10,6 +10,7 @@ type and the argument's name in the message.
 from __future__ import annotations
 
 import math
+import zlib
 from typing import Any
 
 import numpy as np
@@ -35,23 +36,28 @@ from casteljau.geometry import closest_point, closest_point_surface
 
 
 def _brute_curve(curve: Any, q: np.ndarray, n: int = 20001) -> tuple[np.ndarray, np.ndarray]:
-    """Dense sampling, then a bounded 1-D minimization around the best sample."""
+    """Dense sampling, then a bounded 1-D minimization around every local minimum of the
+    sampled distance (not only the best sample: two minima whose sampled values differ by
+    less than the sampling error would otherwise leave the oracle in the wrong basin)."""
     lo, hi = curve.domain
     ts = np.linspace(lo, hi, n)
     P = curve.evaluate(ts)
     d2 = np.sum((P[None] - q[:, None]) ** 2, axis=-1)
-    best = np.argmin(d2, axis=1)
     h = (hi - lo) / (n - 1)
+    padded = np.pad(d2, ((0, 0), (1, 1)), constant_values=np.inf)
+    local = (d2 <= padded[:, :-2]) & (d2 <= padded[:, 2:])
     out_t, out_d = [], []
-    for k, i in enumerate(best):
-        a, b = max(lo, ts[i] - h), min(hi, ts[i] + h)
-        res = minimize_scalar(
-            lambda t, k=k: float(np.sum((curve.evaluate(t) - q[k]) ** 2)),
-            bounds=(a, b),
-            method="bounded",
-            options={"xatol": 1e-13},
-        )
-        cand = [(res.fun, res.x), (d2[k, i], ts[i])]
+    for k in range(len(q)):
+        cand = []
+        for i in np.flatnonzero(local[k]):
+            a, b = max(lo, ts[i] - h), min(hi, ts[i] + h)
+            res = minimize_scalar(
+                lambda t, k=k: float(np.sum((curve.evaluate(t) - q[k]) ** 2)),
+                bounds=(a, b),
+                method="bounded",
+                options={"xatol": 1e-13},
+            )
+            cand += [(res.fun, res.x), (d2[k, i], ts[i])]
         f, t = min(cand)
         out_t.append(t)
         out_d.append(math.sqrt(f))
@@ -103,7 +109,8 @@ def test_parabola_global_not_local() -> None:
 @pytest.mark.parametrize("kind", ["bezier", "bspline", "nurbs", "periodic"])
 @pytest.mark.parametrize("dim", [2, 3])
 def test_random_curves_against_brute_force(kind: str, dim: int) -> None:
-    rng = np.random.default_rng(hash((kind, dim)) % 2**32)
+    # a seed fixed across runs (Python's hash() of a string changes with PYTHONHASHSEED)
+    rng = np.random.default_rng(zlib.crc32(f"{kind}-{dim}".encode()))
     if kind == "bezier":
         curve: Any = BezierCurve(rng.normal(size=(6, dim)))
     elif kind == "bspline":
