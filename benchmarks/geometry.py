@@ -197,10 +197,9 @@ def lengths(args: argparse.Namespace) -> None:
     if compiled:
         saved, _jit.MODE = _jit.MODE, "off"
         try:
-            for tol in (1e-12,):
-                seconds = best_of(lambda tol=tol: bezier_lengths(P, tol=tol), args.repeat)
-                numpy_only.append((f"  the same, numpy only (tol={tol:g})", seconds, N,
-                                   error(bezier_lengths(sample, tol=tol)), tol))
+            seconds = best_of(lambda: bezier_lengths(P, tol=1e-12), args.repeat)
+            numpy_only.append(("  the same, numpy only (tol=1e-12)", seconds, N,
+                               error(bezier_lengths(sample, tol=1e-12)), 1e-12))
         finally:
             _jit.MODE = saved
     peers = []
