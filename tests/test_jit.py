@@ -21,6 +21,7 @@ import pytest
 import test_arclength
 from casteljau import BezierPatches, BezierSurface, _jit
 from casteljau.algorithms import tensor
+from casteljau.errors import ParameterError
 from casteljau.geometry import bezier_lengths
 
 #: the tests of the compiled kernels themselves: skipped where numba is not installed or the
@@ -249,3 +250,56 @@ def test_bezier_grid_kernel(n_u: int, n_v: int) -> None:
         assert np.all(np.abs(compiled[..., inside, :, :] - oracle) <= tol[..., inside, :, :])
     assert tensor.bezier_grid_compiled(rng.normal(size=(5, 4, 3)), u, v) is None
     assert tensor.bezier_grid_compiled(rng.normal(size=(4, 5, 3)), u, v) is None
+
+
+@needs_numba
+@pytest.mark.parametrize("cls", [BezierSurface, BezierPatches])
+def test_compiled_grid_checks_its_parameters(cls) -> None:
+    # the compiled grid validates its parameters itself (and their finiteness in the
+    # kernel); every invalid input still gets the error of the numpy path, naming the
+    # argument, and every valid spelling gives the same grid
+    rng = np.random.default_rng(11)
+    net = rng.normal(size=(4, 4, 3)) if cls is BezierSurface else rng.normal(size=(2, 4, 3, 3))
+    surface = cls(net)
+    u = np.linspace(0.0, 1.0, 9)
+    v = rng.random(5)
+    saved = _jit.MODE
+    try:
+        _jit.MODE = "on"
+        expected = surface.evaluate_grid(u, v)
+        for bad in (np.nan, np.inf, -np.inf):
+            for name in ("u", "v"):
+                args = {"u": u.copy(), "v": v.copy()}
+                args[name][3] = bad
+                with pytest.raises(ParameterError, match=f"{name} must be finite"):
+                    surface.evaluate_grid(args["u"], args["v"])
+        with pytest.raises(ParameterError, match="u must be 1-D for a grid"):
+            surface.evaluate_grid(u[None, :], v)
+        with pytest.raises(ParameterError, match="v must be an array of real numbers"):
+            surface.evaluate_grid(u, ["a", "b"])
+        readonly = u.copy()
+        readonly.setflags(write=False)
+        strided = np.repeat(u, 2)[::2]
+        for spelling in (list(u), readonly, strided, u.astype(np.float32).astype(np.float64)):
+            assert np.array_equal(surface.evaluate_grid(spelling, v), expected)
+        assert surface.evaluate_grid([], v).shape[-3:] == (0, 5, 3)
+        _jit.MODE = "off"
+        reference = surface.evaluate_grid(u, v)
+    finally:
+        _jit.MODE = saved
+    scale = np.abs(net).max()
+    assert np.allclose(expected, reference, rtol=0, atol=8 * np.finfo(float).eps * scale)
+
+
+@needs_numba
+def test_bezier_grid_kernel_refuses_non_finite_parameters() -> None:
+    kernels = _jit.kernels("casteljau.algorithms._tensor_jit")
+    assert kernels is not None
+    P = np.ones((1, 4, 4, 3))
+    out = np.full((1, 3, 6), 7.0)
+    assert kernels.bezier_grid(P, np.array([0.0, 0.5, 1.0]), np.array([0.0, 1.0]), out)
+    assert np.array_equal(out, np.ones((1, 3, 6)))  # partition of unity: exactly 1
+    out[:] = 7.0
+    assert not kernels.bezier_grid(P, np.array([0.0, np.nan, 1.0]), np.array([0.0, 1.0]), out)
+    assert not kernels.bezier_grid(P, np.array([0.0, 0.5, 1.0]), np.array([np.inf, 1.0]), out)
+    assert np.all(out == 7.0)  # nothing written

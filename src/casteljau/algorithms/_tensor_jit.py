@@ -87,12 +87,15 @@ def grid_rows4(A: FloatArray, W: FloatArray, out: FloatArray) -> None:
 
 
 @njit
-def _bernstein3(t: FloatArray, n: int, out: FloatArray) -> None:
+def _bernstein3(t: FloatArray, n: int, out: FloatArray) -> bool:
     """``out[:, :n]`` = the Bernstein basis of degree ``n - 1 <= 3`` at ``t``, the rest of
     the 4 columns zero: the products of :func:`casteljau.algorithms.bernstein._basis_block`
-    for degrees <= 3, in the same order (the same values, bit for bit)."""
+    for degrees <= 3, in the same order (the same values, bit for bit). Returns whether
+    every ``t`` is finite."""
+    finite = True
     for i in range(t.shape[0]):
         x = t[i]
+        finite = finite and np.isfinite(x)
         s = 1.0 - x
         for k in range(4):
             out[i, k] = 0.0
@@ -112,30 +115,61 @@ def _bernstein3(t: FloatArray, n: int, out: FloatArray) -> None:
             out[i, 1] = (ss * x) * 3.0
             out[i, 2] = (s * tt) * 3.0
             out[i, 3] = tt * x
+    return finite
 
 
 @njit(fastmath={"contract"})
-def bezier_grid(P: FloatArray, u: FloatArray, v: FloatArray, out: FloatArray) -> None:
+def _contract_v(P: FloatArray, Bv: FloatArray, W: FloatArray) -> None:
+    """``W[b, i, c * dim + d] = sum_j Bv[c, j] P[b, i, j, d]`` for ``P (nb, n_u, n_v, dim)``
+    with ``n_u, n_v <= 4``, into ``W (nb, 4, m_v * dim)``, the rows ``i >= n_u`` zero: the
+    small contraction over :math:`v`, each value one sum of four products (the missing
+    control points zero), left to right. Three coordinates, the common case, get a loop
+    whose coordinates are known when compiling."""
+    nb, n_u, n_v, dim = P.shape
+    mv = Bv.shape[0]
+    Q = np.zeros((4, dim))
+    for b in range(nb):
+        for i in range(4):
+            Q[:] = 0.0
+            if i < n_u:
+                for j in range(n_v):
+                    for d in range(dim):
+                        Q[j, d] = P[b, i, j, d]
+            Wi = W[b, i]
+            if dim == 3:
+                q00, q01, q02 = Q[0, 0], Q[0, 1], Q[0, 2]
+                q10, q11, q12 = Q[1, 0], Q[1, 1], Q[1, 2]
+                q20, q21, q22 = Q[2, 0], Q[2, 1], Q[2, 2]
+                q30, q31, q32 = Q[3, 0], Q[3, 1], Q[3, 2]
+                for c in range(mv):
+                    b0, b1, b2, b3 = Bv[c, 0], Bv[c, 1], Bv[c, 2], Bv[c, 3]
+                    Wi[3 * c] = b0 * q00 + b1 * q10 + b2 * q20 + b3 * q30
+                    Wi[3 * c + 1] = b0 * q01 + b1 * q11 + b2 * q21 + b3 * q31
+                    Wi[3 * c + 2] = b0 * q02 + b1 * q12 + b2 * q22 + b3 * q32
+            else:
+                for c in range(mv):
+                    b0, b1, b2, b3 = Bv[c, 0], Bv[c, 1], Bv[c, 2], Bv[c, 3]
+                    k = c * dim
+                    for d in range(dim):
+                        Wi[k + d] = b0 * Q[0, d] + b1 * Q[1, d] + b2 * Q[2, d] + b3 * Q[3, d]
+
+
+@njit(fastmath={"contract"})
+def bezier_grid(P: FloatArray, u: FloatArray, v: FloatArray, out: FloatArray) -> bool:
     """Bezier patches ``P (nb, n_u, n_v, dim)`` of degrees ``<= 3`` on the grid ``u x v``,
     into ``out (nb, m_u, m_v * dim)``, in one call: the two Bernstein bases, the small
-    contraction over :math:`v` and the large product :func:`grid_rows4`."""
+    contraction over :math:`v` (:func:`_contract_v`) and the large product
+    :func:`grid_rows4`. Returns ``False``, writing nothing to ``out``, where a parameter
+    is not finite (the caller raises the error)."""
     nb, n_u, n_v, dim = P.shape
-    mu = u.shape[0]
-    mv = v.shape[0]
-    Bu = np.empty((mu, 4))
-    Bv = np.empty((mv, 4))
-    _bernstein3(u, n_u, Bu)
-    _bernstein3(v, n_v, Bv)
-    W = np.zeros((nb, 4, mv * dim))
-    for b in range(nb):
-        for i in range(n_u):
-            for c in range(mv):
-                for d in range(dim):
-                    acc = 0.0
-                    for j in range(n_v):
-                        acc += Bv[c, j] * P[b, i, j, d]
-                    W[b, i, c * dim + d] = acc
+    Bu = np.empty((u.shape[0], 4))
+    Bv = np.empty((v.shape[0], 4))
+    if not (_bernstein3(u, n_u, Bu) and _bernstein3(v, n_v, Bv)):
+        return False
+    W = np.empty((nb, 4, v.shape[0] * dim))
+    _contract_v(P, Bv, W)
     grid_rows4(Bu, W, out)
+    return True
 
 
 def warm() -> None:
@@ -144,4 +178,7 @@ def warm() -> None:
     A = np.zeros((9, 4))
     W = np.zeros((1, 4, 6))
     grid_rows4(A, W, np.empty((1, 9, 6)))
-    bezier_grid(np.zeros((1, 4, 4, 3)), np.zeros(9), np.zeros(2), np.empty((1, 9, 6)))
+    P = np.zeros((1, 4, 4, 3))
+    bezier_grid(P, np.zeros(9), np.zeros(2), np.empty((1, 9, 6)))
+    P.setflags(write=False)  # the nets the surfaces store are read-only: another signature
+    bezier_grid(P, np.zeros(9), np.zeros(2), np.empty((1, 9, 6)))

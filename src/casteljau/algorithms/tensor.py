@@ -35,12 +35,12 @@ net at once.
 from __future__ import annotations
 
 from collections.abc import Callable
-from math import comb, factorial
+from math import comb, factorial, prod
 from typing import Any
 
 import numpy as np
 import scipy.sparse
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 
 from .. import _jit
 from . import bernstein as _bern
@@ -293,30 +293,44 @@ def evaluate_grid(
     return result
 
 
-def bezier_grid_compiled(net: FloatArray, u: FloatArray, v: FloatArray) -> FloatArray | None:
+def bezier_grid_compiled(net: FloatArray, u: ArrayLike, v: ArrayLike) -> FloatArray | None:
     """Bezier patches of degrees at most 3 on the grid ``u x v`` by the compiled kernel
     (:func:`._tensor_jit.bezier_grid`: bases, contraction and product in one call, for
-    the least overhead on large grids), or ``None`` where it does not apply (the compiled
-    kernels not loaded, see :mod:`casteljau._jit`; a degree above 3). The same values as
-    :func:`evaluate_grid` with :func:`bernstein_rows`, to rounding (the basis bit for bit).
+    the least overhead on large grids), or ``None`` where it does not apply: the compiled
+    kernels not loaded (see :mod:`casteljau._jit`), a degree above 3, or parameters that
+    are not 1-D arrays of finite reals; the caller's numpy path then computes the result
+    or raises the error that names the argument. The same values as :func:`evaluate_grid`
+    with :func:`bernstein_rows`, to rounding (the basis bit for bit).
 
-    net : ndarray, shape (..., n_u, n_v, dim); u : (m_u,); v : (m_v,), float64.
+    The parameters are checked here, and their finiteness in the kernel's first pass over
+    them, rather than by the usual validation: on a grid that just wrote megabytes, every
+    numpy call runs with cold caches and costs several times its warm time.
+
+    net : ndarray, shape (..., n_u, n_v, dim); u : (m_u,); v : (m_v,).
     """
-    P = np.asarray(net, dtype=np.float64)
-    n_u, n_v, dim = P.shape[-3:]
-    if n_u > 4 or n_v > 4:
-        return None
     kernels = _jit.kernels("casteljau.algorithms._tensor_jit")
     if kernels is None:
         return None
-    batch = P.shape[:-3]
-    out = np.empty(batch + (u.shape[0], v.shape[0], dim))
-    kernels.bezier_grid(
-        np.ascontiguousarray(P.reshape((-1, n_u, n_v, dim))),
-        np.ascontiguousarray(u, dtype=np.float64),
-        np.ascontiguousarray(v, dtype=np.float64),
-        out.reshape(-1, u.shape[0], v.shape[0] * dim),
-    )
+    n_u, n_v, dim = net.shape[-3:]
+    if n_u > 4 or n_v > 4:
+        return None
+    try:
+        uu = np.asarray(u, dtype=np.float64)
+        vv = np.asarray(v, dtype=np.float64)
+    except (TypeError, ValueError):
+        return None
+    if uu.ndim != 1 or vv.ndim != 1:
+        return None
+    # one compiled signature: C-contiguous, writeable parameters (copies are a few KB)
+    if not (uu.flags.c_contiguous and uu.flags.writeable):
+        uu = np.array(uu)
+    if not (vv.flags.c_contiguous and vv.flags.writeable):
+        vv = np.array(vv)
+    nb = prod(net.shape[:-3])  # explicit: a reshape to -1 is ambiguous for an empty grid
+    out = np.empty(net.shape[:-3] + (uu.shape[0], vv.shape[0], dim))
+    P = np.ascontiguousarray(net.reshape((nb, n_u, n_v, dim)), dtype=np.float64)
+    if not kernels.bezier_grid(P, uu, vv, out.reshape(nb, uu.shape[0], vv.shape[0] * dim)):
+        return None
     return out
 
 

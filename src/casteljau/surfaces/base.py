@@ -279,11 +279,13 @@ class Surface(documents.Documented, ABC):
             ``out[a, b]`` is :math:`S(u_a, v_b)`.
         """
         k, l = _orders(nu)
-        uu, vv = self._grid_parameters(u, v, extrapolate)
         if self._weights is None and k == 0 and l == 0 and self._bezier:
-            fast = _tensor.bezier_grid_compiled(self._control_points, uu, vv)
+            # checks its parameters itself; None: not applicable, or invalid parameters,
+            # which the validation below then reports
+            fast = _tensor.bezier_grid_compiled(self._control_points, u, v)
             if fast is not None:
                 return fast
+        uu, vv = self._grid_parameters(u, v, extrapolate)
         if self._weights is None:
             return _tensor.evaluate_grid(
                 self._control_points, self._matrix(0, uu, k), self._matrix(1, vv, l)

@@ -243,12 +243,14 @@ class BezierPatches:
         ndarray, shape (P, m_u, m_v, dim)
         """
         k, l = _orders(nu)
-        uu, vv = self._grid_parameters(u, v)
-        p, q = self.degree
         if self._weights is None and k == 0 and l == 0:
-            fast = _tensor.bezier_grid_compiled(self._control_points, uu, vv)
+            # checks its parameters itself; None: not applicable, or invalid parameters,
+            # which the validation below then reports
+            fast = _tensor.bezier_grid_compiled(self._control_points, u, v)
             if fast is not None:
                 return fast
+        uu, vv = self._grid_parameters(u, v)
+        p, q = self.degree
         if self._weights is None:
             return _tensor.evaluate_grid(
                 self._control_points,
