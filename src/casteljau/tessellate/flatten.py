@@ -71,10 +71,15 @@ _EPS = float(np.finfo(np.float64).eps)
 _SAMPLES = 32
 #: refinement rounds before giving up (each at least halves the failing pieces)
 _ROUNDS = 60
-#: equidistribution passes before the guaranteed refinement
+#: equidistribution passes before the guaranteed refinement, at most
 _BALANCE = 6
+#: the passes stop once one lowers the expected piece count by less than this fraction
+_GAIN = 1e-3
 #: most parts a failing piece is cut into in one round
 _MAX_SPLIT = 4096
+#: pieces bounded per block: the temporaries of a block stay in a core's L2 cache, which
+#: measured 2x faster than whole arrays of 10^5 pieces
+_BLOCK = 4096
 
 
 def chord_bound(control_points: ArrayLike, weights: ArrayLike | None = None) -> FloatArray:
@@ -141,7 +146,19 @@ def _distances(
 
 
 def _bounds_t(H: FloatArray) -> FloatArray:
-    """:func:`chord_bound` of homogeneous pieces laid out ``(n + 1, dim + 1, m)``."""
+    """:func:`chord_bound` of homogeneous pieces laid out ``(n + 1, dim + 1, m)``, in
+    blocks of :data:`_BLOCK` pieces (the same values)."""
+    m = H.shape[-1]
+    if m <= _BLOCK:
+        return _bounds_block(H)
+    out = np.empty(m)
+    for start in range(0, m, _BLOCK):
+        out[start : start + _BLOCK] = _bounds_block(H[..., start : start + _BLOCK])
+    return out
+
+
+def _bounds_block(H: FloatArray) -> FloatArray:
+    """:func:`_bounds_t` of one block."""
     w = H[:, -1]
     P = H[:, :-1] / w[:, None, :]
     n = P.shape[0] - 1
@@ -191,7 +208,20 @@ def _bounds_t(H: FloatArray) -> FloatArray:
 def _pieces(HT: FloatArray, seg: IntArray, a: FloatArray, b: FloatArray) -> FloatArray:
     r"""Control points ``(n + 1, k, m)`` of the pieces :math:`[a, b]` of segments ``seg``
     (``HT`` the segments laid out ``(n + 1, k, nseg)``):
-    :math:`Q_i = \mathcal{B}(a^{n-i}, b^i)` (blossoms, vectorized over pieces)."""
+    :math:`Q_i = \mathcal{B}(a^{n-i}, b^i)` (blossoms, vectorized over pieces), in
+    blocks of :data:`_BLOCK` pieces."""
+    m = seg.size
+    if m <= _BLOCK:
+        return _pieces_block(HT, seg, a, b)
+    out = np.empty(HT.shape[:2] + (m,))
+    for start in range(0, m, _BLOCK):
+        part = slice(start, start + _BLOCK)
+        out[..., part] = _pieces_block(HT, seg[part], a[part], b[part])
+    return out
+
+
+def _pieces_block(HT: FloatArray, seg: IntArray, a: FloatArray, b: FloatArray) -> FloatArray:
+    """:func:`_pieces` of one block."""
     G = HT[:, :, seg]
     n = G.shape[0] - 1
     out = np.empty_like(G)
@@ -328,15 +358,18 @@ def _flatten_segments(
     HT = np.ascontiguousarray(H.transpose(1, 2, 0))
     seg, a, b = _initial(H, tol)
     # equidistribution passes; keep the cut with the fewest pieces after the first round
-    # of splitting (a cusp can make the passes oscillate)
-    best: tuple[float, IntArray, FloatArray, FloatArray] | None = None
+    # of splitting (a cusp can make the passes oscillate), and stop once a pass gains less
+    # than _GAIN of that count: each pass bounds every piece, the costliest step
+    best: tuple[float, IntArray, FloatArray, FloatArray, FloatArray, FloatArray] | None = None
     for it in range(_BALANCE + 1):
-        e = _bounds_t(_pieces(HT, seg, a, b))
+        Q = _pieces(HT, seg, a, b)
+        e = _bounds_t(Q)
         bad = e > limit
         cost = seg.size + float(np.sum(np.ceil(np.sqrt(e[bad] / limit) * 1.05) - 1.0))
+        stalled = best is not None and cost > best[0] * (1.0 - _GAIN)
         if best is None or cost < best[0]:
-            best = (cost, seg, a, b)
-        if it == _BALANCE:
+            best = (cost, seg, a, b, Q, e)
+        if it == _BALANCE or stalled:
             break
         if not np.any(bad):
             # all pass: go on only if equidistributing would merge pieces
@@ -345,14 +378,15 @@ def _flatten_segments(
                 break
         seg, a, b = _redistribute(seg, a, b, e, limit, H.shape[0])
     assert best is not None
-    _, seg, a, b = best
+    _, seg, a, b, Q, e = best  # the first round reuses the best pass's pieces and bounds
     done_seg: list[IntArray] = []
     done_a: list[FloatArray] = []
     done_b: list[FloatArray] = []
     done_q: list[FloatArray] = []
-    for _ in range(_ROUNDS):
-        Q = _pieces(HT, seg, a, b)
-        e = _bounds_t(Q)
+    for round_ in range(_ROUNDS):
+        if round_ > 0:
+            Q = _pieces(HT, seg, a, b)
+            e = _bounds_t(Q)
         ok = e <= limit
         done_seg.append(seg[ok])
         done_a.append(a[ok])
