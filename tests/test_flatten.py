@@ -317,3 +317,22 @@ def test_tol_below_resolution():
 def test_not_a_curve():
     with pytest.raises(ParameterError, match="curve must be a casteljau Curve"):
         flatten(np.zeros((3, 2)), 0.1)
+
+
+def test_benchmark_quick_run(capsys: pytest.CaptureFixture[str]) -> None:
+    """benchmarks/flatten.py --quick runs and prints its table (it must not rot)."""
+    import importlib.util
+    from pathlib import Path
+
+    script = Path(__file__).resolve().parent.parent / "benchmarks" / "flatten.py"
+    spec = importlib.util.spec_from_file_location("benchmark_flatten", script)
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    assert module.main(["--quick", "--synthetic"]) == 0
+    out = capsys.readouterr().out
+    assert "12 synthetic piecewise Bezier paths" in out
+    rows = [line.split() for line in out.splitlines() if line.strip().startswith("1e-0")]
+    assert [r[0] for r in rows] == ["1e-03", "1e-06"]
+    counts = [int(r[1].replace(",", "")) for r in rows]
+    assert counts[1] > 10 * counts[0] > 0  # a thousand times finer: about 30x the vertices

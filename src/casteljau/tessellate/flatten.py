@@ -73,8 +73,10 @@ _SAMPLES = 32
 _ROUNDS = 60
 #: equidistribution passes before the guaranteed refinement, at most
 _BALANCE = 6
-#: the passes stop once one lowers the expected piece count by less than this fraction
-_GAIN = 1e-3
+#: the passes stop once one lowers the expected piece count by less than this fraction (a
+#: pass costs about as much as the rest of the work; at 1e-3 the counts were 0.02-0.3 %
+#: lower, for 25-35 % more time: ``benchmarks/flatten.py``'s paths at 1e-6 and 1e-9)
+_GAIN = 1e-2
 #: most parts a failing piece is cut into in one round
 _MAX_SPLIT = 4096
 #: pieces bounded per block: the temporaries of a block stay in a core's L2 cache, which
@@ -133,16 +135,16 @@ def _bounds(H: FloatArray) -> FloatArray:
 
 def _distances(
     P: FloatArray, A: FloatArray, u: FloatArray, L: FloatArray
-) -> tuple[FloatArray, FloatArray]:
-    """Along-chord coordinate ``(j, m)`` and squared distance to the chord segment
-    ``(j, m)`` of points ``P (j, dim, m)``."""
+) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """Along-chord coordinate, squared distance to the chord's line and squared distance
+    to the chord segment, each ``(j, m)``, of points ``P (j, dim, m)``."""
     V = P - A
     along = np.einsum("jdm,dm->jm", V, u)
     Qv = V - along[:, None, :] * u
     q2 = np.einsum("jdm,jdm->jm", Qv, Qv)
     before = np.maximum(-along, 0.0)
     after = np.maximum(along - L, 0.0)
-    return along, q2 + before * before + after * after
+    return along, q2, q2 + before * before + after * after
 
 
 def _bounds_t(H: FloatArray) -> FloatArray:
@@ -171,10 +173,9 @@ def _bounds_block(H: FloatArray) -> FloatArray:
     if not np.any(chord):
         return point
     u = c / np.where(chord, L, 1.0)
-    along, d2 = _distances(P, A, u, L)
+    along, q2, d2 = _distances(P, A, u, L)
     hull = np.sqrt(np.max(d2, axis=0))
-    Qv = V - along[:, None, :] * u
-    q = np.sqrt(np.einsum("jdm,jdm->jm", Qv, Qv))
+    q = np.sqrt(q2)
     perp = np.max(q, axis=0)
     if n >= 2:
         # Mobius-normalized weights w'_0 = w'_n = 1, in logarithms (no overflow)
@@ -200,7 +201,7 @@ def _bounds_block(H: FloatArray) -> FloatArray:
             left.append(level[0])
             right.append(level[-1])
         S = np.stack(left + right[:-1])
-        _, d2 = _distances(S[:, :-1] / S[:, -1:], A, u, L)
+        _, _, d2 = _distances(S[:, :-1] / S[:, -1:], A, u, L)
         bound = np.minimum(bound, np.sqrt(np.max(d2, axis=0)))
     return np.where(chord, np.minimum(bound, point), point)
 
@@ -227,11 +228,15 @@ def _pieces_block(HT: FloatArray, seg: IntArray, a: FloatArray, b: FloatArray) -
     out = np.empty_like(G)
     oneA = 1.0 - a
     oneB = 1.0 - b
+    # Q_i: n - i de Casteljau steps at a, then i at b; the steps at a are shared
+    at_a = [list(G)]
+    for _ in range(n):
+        level = at_a[-1]
+        at_a.append([oneA * p + a * q for p, q in zip(level[:-1], level[1:], strict=True)])
     for i in range(n + 1):
-        level = list(G)
-        for r in range(n):
-            x, one = (a, oneA) if r < n - i else (b, oneB)
-            level = [one * p + x * q for p, q in zip(level[:-1], level[1:], strict=True)]
+        level = at_a[n - i]
+        for _ in range(i):
+            level = [oneB * p + b * q for p, q in zip(level[:-1], level[1:], strict=True)]
         out[i] = level[0]
     return out
 
