@@ -11,7 +11,10 @@ total time, the vertex count and the time per vertex.
 There is no peer that flattens to a guaranteed tolerance in Python, so the reference row is
 the floor of any flattening: evaluating the curve at the parameters of the vertices that
 flatten returns (``curve.evaluate(line.parameters)``), timed on the same paths. The ratio
-is what the guarantee and the placement cost on top of computing the output points.
+is what the guarantee and the placement cost on top of computing the output points. The
+last columns time :func:`casteljau.tessellate.flatten_curves`, all paths in one call (one
+tolerance for all: the relative one times the largest extent), against one ``flatten``
+call per path at that tolerance; the polylines are checked to be the same.
 """
 
 from __future__ import annotations
@@ -24,7 +27,7 @@ import numpy as np
 
 from casteljau import PiecewiseBezierCurve
 from casteljau.curves.base import Curve
-from casteljau.tessellate import flatten
+from casteljau.tessellate import flatten, flatten_curves
 
 ROOT = Path(__file__).resolve().parent.parent
 SVG_DIR = ROOT.parent / "shared" / "data" / "svg"
@@ -69,25 +72,37 @@ def extent(curve: Curve) -> float:
 
 def run(curves: list[Curve], tolerances: list[float], repeat: int) -> None:
     sizes = [extent(c) for c in curves]
+    size = max(sizes)
     print(f"  {'tol / extent':>12} {'vertices':>10} {'flatten (s)':>12} {'us/vertex':>10} "
-          f"{'evaluate (s)':>13} {'ratio':>7}")
+          f"{'evaluate (s)':>13} {'ratio':>7} {'batch (s)':>10} {'speed-up':>9}")
     for rel in tolerances:
-        best_flat = best_eval = float("inf")
+        best_flat = best_eval = best_batch = float("inf")
         count = 0
         for _ in range(repeat):
-            lines = []
+            # one call per curve, each at rel times its own extent
             start = time.perf_counter()
-            for c, size in zip(curves, sizes, strict=True):
-                lines.append(flatten(c, rel * size))
+            lines = [flatten(c, rel * s) for c, s in zip(curves, sizes, strict=True)]
             best_flat = min(best_flat, time.perf_counter() - start)
             start = time.perf_counter()
             for c, line in zip(curves, lines, strict=True):
                 c.evaluate(line.parameters)
             best_eval = min(best_eval, time.perf_counter() - start)
             count = sum(len(line.points) for line in lines)
+            # all curves in one call, at rel times the largest extent, against one call
+            # per curve at that same tolerance
+            start = time.perf_counter()
+            batch = flatten_curves(curves, rel * size)
+            best_batch = min(best_batch, time.perf_counter() - start)
+        start = time.perf_counter()
+        single = [flatten(c, rel * size) for c in curves]
+        one_by_one = time.perf_counter() - start
+        assert all(np.array_equal(x.points, y.points) for x, y in zip(batch, single, strict=True))
         print(f"  {rel:>12.0e} {count:>10,} {best_flat:>12.3f} {best_flat / count * 1e6:>10.2f} "
-              f"{best_eval:>13.3f} {best_flat / best_eval:>7.1f}")
+              f"{best_eval:>13.3f} {best_flat / best_eval:>7.1f} {best_batch:>10.3f} "
+              f"{one_by_one / best_batch:>9.1f}")
     print("  ratio = flatten time / time to evaluate the curve at the returned vertices")
+    print("  batch = flatten_curves(all curves, tol / largest extent), speed-up against one")
+    print("  flatten call per curve at that tolerance (the same polylines, checked)")
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -195,6 +195,33 @@ def test_tessellate_curves_to_tolerance(tmp_path, capsys):
         assert status == 2 and "flatten" in one_error_line(capsys)
 
 
+def test_tessellate_many_curves_to_tolerance(tmp_path, capsys):
+    """All curves of the input in one flatten_curves call: the polylines of one flatten
+    call per curve, in order; a tolerance one curve cannot meet names that curve."""
+    from casteljau.tessellate import flatten
+
+    curves = [
+        BezierCurve([[0.0, 0.0], [1.0, 2.0], [2.0, 0.0]]),
+        circle([0.0, 0.0], 1.0),
+        BezierCurve([[0.0, 0.0, 0.0], [1.0, 1.0, 0.0], [0.0, 1.0, 1.0], [1.0, 0.0, 1.0]]),
+        BezierCurve([[5.0, 1.0], [6.0, 3.0], [7.0, 1.0]]),
+    ]
+    doc = tmp_path / "curves.json"
+    doc.write_text(json.dumps([c.to_dict() for c in curves]))
+    out = tmp_path / "lines.json"
+    assert main(["tessellate", str(doc), "--out", str(out), "--tolerance", "1e-4"]) == 0
+    lines = read(out, "polylines")
+    assert len(lines) == len(curves)
+    for line, curve in zip(lines, curves, strict=True):
+        expected = flatten(curve, 1e-4)
+        np.testing.assert_array_equal(line.points, expected.points)
+    capsys.readouterr()
+    big = [BezierCurve([[0.0, 0.0], [1.0, 1.0]]), BezierCurve([[0.0, 0.0], [1e15, 1.0]])]
+    doc.write_text(json.dumps([c.to_dict() for c in big]))
+    assert main(["tessellate", str(doc), "--out", str(out), "--tolerance", "1e-4"]) == 2
+    assert "curves[1]" in one_error_line(capsys)
+
+
 @pytest.mark.parametrize(
     ("argv", "needle"),
     [

@@ -22,7 +22,7 @@ from casteljau import (
     ellipse,
 )
 from casteljau.errors import ParameterError
-from casteljau.tessellate import Polyline, flatten
+from casteljau.tessellate import Polyline, flatten, flatten_curves
 from casteljau.tessellate.flatten import chord_bound
 
 RNG = np.random.default_rng(20240601)
@@ -336,3 +336,63 @@ def test_benchmark_quick_run(capsys: pytest.CaptureFixture[str]) -> None:
     assert [r[0] for r in rows] == ["1e-03", "1e-06"]
     counts = [int(r[1].replace(",", "")) for r in rows]
     assert counts[1] > 10 * counts[0] > 0  # a thousand times finer: about 30x the vertices
+
+
+# ---------------------------------------------------------------------- many curves at once
+def _same_polyline(got: Polyline, want: Polyline) -> bool:
+    return (
+        np.array_equal(got.points, want.points)
+        and np.array_equal(got.parameters, want.parameters)
+        and got.closed == want.closed
+    )
+
+
+@pytest.mark.parametrize("relative", [1e-2, 1e-5, 1e-9])
+def test_flatten_curves_is_flatten_of_each_curve(relative):
+    """Every segment is flattened on its own, so the batch gives exactly the polylines of
+    one call per curve: every kind of curve of the suite, mixed degrees, dimensions and
+    rational ones, some of them twice."""
+    curves = list(CURVES.values())
+    curves = curves + curves[::3]
+    tol = relative * max(_size(c) for c in curves)
+    lines = flatten_curves(curves, tol)
+    assert len(lines) == len(curves)
+    for curve, line in zip(curves, lines, strict=True):
+        assert _same_polyline(line, flatten(curve, tol))
+
+
+def test_flatten_curves_of_the_shared_svg_paths():
+    """All paths of the shared SVG files (where ../shared is present) at 1e-6 of the
+    largest: the batch against one call per path."""
+    from pathlib import Path
+
+    from casteljau.errors import SVGPathError
+    from casteljau.io.svg import read_svg
+
+    folder = Path(__file__).resolve().parents[2] / "shared" / "data" / "svg"
+    if not folder.is_dir():
+        pytest.skip("../shared/data/svg is absent")
+    curves = []
+    for path in sorted(folder.rglob("*.svg")):
+        try:
+            curves.extend(read_svg(path))
+        except SVGPathError:
+            continue
+    assert len(curves) > 300
+    tol = 1e-6 * max(_size(c) for c in curves)
+    for curve, line in zip(curves, flatten_curves(curves, tol), strict=True):
+        assert _same_polyline(line, flatten(curve, tol))
+
+
+def test_flatten_curves_validation():
+    curve = CURVES["parabola"]
+    assert flatten_curves([], 0.1) == []
+    with pytest.raises(ParameterError, match=r"curves\[1\] must be a casteljau Curve"):
+        flatten_curves([curve, np.zeros((3, 2))], 0.1)
+    with pytest.raises(ParameterError, match="curves must be a sequence"):
+        flatten_curves(curve, 0.1)
+    with pytest.raises(ParameterError, match="tol must be positive"):
+        flatten_curves([curve], 0.0)
+    huge = BezierCurve([[0.0, 0.0], [1e12, 1e12], [2e12, 0.0]])
+    with pytest.raises(ParameterError, match=r"resolution of the coordinates of curves\[1\]"):
+        flatten_curves([curve, huge], 1e-6)

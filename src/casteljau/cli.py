@@ -249,8 +249,9 @@ DEFAULT_CURVE_SEGMENTS = 64
 ADAPTIVE = ("casteljau.tessellate.adaptive", "tessellate_adaptive")
 #: the module and function of view-dependent tessellation (``--pixels``, ``--camera``)
 VIEW = ("casteljau.tessellate.adaptive", "tessellate_view")
-#: the module and function of adaptive curve flattening (``--tolerance`` for curves)
-FLATTEN = ("casteljau.tessellate.flatten", "flatten")
+#: the module and function of adaptive curve flattening (``--tolerance`` for curves): all
+#: curves of the input in one vectorized call
+FLATTEN = ("casteljau.tessellate.flatten", "flatten_curves")
 #: the format modules that read ``.svg`` and ``.obj`` input
 _FORMAT_MODULES = {".svg": "casteljau.io.svg", ".obj": "casteljau.io.obj"}
 
@@ -586,8 +587,8 @@ def _tessellate(args: argparse.Namespace) -> int:
     from .tessellate import tessellate_curve
 
     if args.tolerance is not None:
-        flatten = _optional(FLATTEN, "--tolerance", "adaptive curve flattening")
-        lines = [flatten(c, args.tolerance) for c in _progress(items, "flattening")]
+        flatten_curves = _optional(FLATTEN, "--tolerance", "adaptive curve flattening")
+        lines = flatten_curves(list(items), args.tolerance)
     else:
         segments = DEFAULT_CURVE_SEGMENTS if args.resolution is None else args.resolution
         lines = [tessellate_curve(c, segments + 1) for c in _progress(items, "sampling")]

@@ -3,7 +3,7 @@ that produce them (:mod:`~casteljau.tessellate.uniform`)."""
 
 from .adaptive import tessellate_adaptive, tessellate_view, triangle_bound
 from .camera import Camera, look_at_matrix, orthographic_matrix, perspective_matrix
-from .flatten import chord_bound, flatten
+from .flatten import chord_bound, flatten, flatten_curves
 from .mesh import Mesh, Polyline, TopologyReport
 from .uniform import grid_faces, tessellate_curve, tessellate_surface
 
@@ -14,6 +14,7 @@ __all__ = [
     "TopologyReport",
     "chord_bound",
     "flatten",
+    "flatten_curves",
     "grid_faces",
     "look_at_matrix",
     "orthographic_matrix",

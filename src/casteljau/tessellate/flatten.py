@@ -51,6 +51,7 @@ without the bound, so the guarantee does not depend on the estimate.
 
 from __future__ import annotations
 
+from collections.abc import Callable, Sequence
 from typing import Any
 
 import numpy as np
@@ -61,7 +62,7 @@ from ..algorithms.bernstein import bernstein_basis
 from ..errors import ParameterError
 from .mesh import Polyline
 
-__all__ = ["chord_bound", "flatten"]
+__all__ = ["chord_bound", "flatten", "flatten_curves"]
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.intp]
@@ -294,17 +295,18 @@ def _place(
     starts = np.concatenate(([0], np.cumsum(counts)[:-1]))
     k = np.arange(seg.size) - starts[seg]
     frac = k / counts[seg]
-    # one global search: segment s's normalized values live in [2 s, 2 s + 1]
-    key = F / np.where(total > 0, total, 1.0)[owner] + 2.0 * owner
+    # one global search over (segment, normalized value) pairs, compared in that order
+    # (numpy orders complex numbers by real part, then imaginary part): exact, so each
+    # segment's cuts depend on its own values alone, wherever it sits in the arrays
+    key = F / np.where(total > 0, total, 1.0)[owner]
     first = np.flatnonzero(np.concatenate(([True], owner[1:] != owner[:-1])))
     lastk = np.flatnonzero(last)
-    target = frac + 2.0 * seg
-    j = np.searchsorted(key, target, side="right") - 1
+    j = np.searchsorted(owner + 1j * key, seg + 1j * frac, side="right") - 1
     j = np.clip(j, first[seg], lastk[seg] - 1)
     g0 = key[j]
     g1 = key[j + 1]
     with np.errstate(divide="ignore", invalid="ignore"):
-        r = np.where(g1 > g0, (target - g0) / (g1 - g0), 0.0)
+        r = np.where(g1 > g0, (frac - g0) / (g1 - g0), 0.0)
     a = x[j] + np.clip(r, 0.0, 1.0) * (x[j + 1] - x[j])
     a[k == 0] = 0.0
     b = np.empty_like(a)
@@ -329,16 +331,15 @@ def _initial(H: FloatArray, tol: float) -> tuple[IntArray, FloatArray, FloatArra
 
 
 def _redistribute(
-    seg: IntArray, a: FloatArray, b: FloatArray, e: FloatArray, limit: float, nseg: int
+    seg: IntArray, a: FloatArray, b: FloatArray, e: FloatArray, limit: FloatArray, nseg: int
 ) -> tuple[IntArray, FloatArray, FloatArray]:
     r"""Move the cuts so that every piece needs about the same share: a piece with bound
     :math:`e` needs :math:`\sqrt{e / limit}` pieces (the error goes like :math:`h^2`), and
-    each segment is cut anew at equal increments of that need (equidistribution)."""
+    each segment is cut anew at equal increments of that need (equidistribution).
+    ``limit`` is per piece; every segment ``0 .. nseg - 1`` has pieces."""
     need = np.sqrt(np.maximum(e, 0.0) / limit)
-    F = np.cumsum(need)
     first = np.concatenate(([True], seg[1:] != seg[:-1]))
-    base = np.maximum.accumulate(np.where(first, np.concatenate(([0.0], F[:-1])), 0.0))
-    F = F - base
+    F = _segment_cumsum(need, first)
     # knots: every piece's end, plus x = 0 at the start of each segment
     count = seg.size + int(np.count_nonzero(first))
     pos = np.arange(seg.size) + np.cumsum(first)
@@ -355,35 +356,97 @@ def _redistribute(
     return _place(owner, x, Fk, nseg)
 
 
+def _segment_cumsum(values: FloatArray, first: NDArray[np.bool_]) -> FloatArray:
+    """Running sums of ``values`` restarted where ``first`` is set (each segment's values
+    contiguous), every segment's sums from its own values alone: the same bits wherever
+    the segment sits (a global ``cumsum`` less its prefix rounds with the prefix's size).
+    Segments are bucketed by length, a power of two each, one padded 2-D sum a bucket."""
+    starts = np.flatnonzero(first)
+    counts = np.diff(np.append(starts, values.size))
+    width = np.left_shift(1, np.ceil(np.log2(counts)).astype(np.intp))
+    out = np.empty_like(values)
+    for w in np.unique(width):
+        rows = np.flatnonzero(width == w)
+        index = starts[rows, None] + np.arange(w)
+        valid = np.arange(w) < counts[rows, None]
+        block = np.where(valid, values[np.minimum(index, values.size - 1)], 0.0)
+        out[index[valid]] = np.cumsum(block, axis=1)[valid]
+    return out
+
+
+def _balance(
+    H: FloatArray, HT: FloatArray, tol: float, limit: FloatArray
+) -> tuple[IntArray, FloatArray, FloatArray, FloatArray, FloatArray]:
+    """The first cut of every segment and its equidistribution passes, each segment on
+    its own: ``(seg, a, b, Q, e)``, every segment's pieces from the pass that left it
+    the fewest expected pieces (its pieces plus the parts its failing pieces need; a
+    cusp can make the passes oscillate), with their control points and bounds.
+
+    A segment stops after :data:`_BALANCE` passes, once a pass lowers its expected count
+    by less than :data:`_GAIN`, or once all its pieces pass and equidistributing would
+    not merge any. Each segment's result depends on that segment alone, so curves
+    flattened together get the pieces they get on their own."""
+    nseg = H.shape[0]
+    seg, a, b = _initial(H, tol)
+    ids = np.arange(nseg)  # the original index of each segment still balancing
+    lim = limit
+    HTa = HT
+    best = np.full(nseg, np.inf)
+    chosen: tuple[IntArray, FloatArray, FloatArray, FloatArray, FloatArray] | None = None
+    for it in range(_BALANCE + 1):
+        Q = _pieces(HTa, seg, a, b)
+        e = _bounds_t(Q)
+        lp = lim[seg]
+        bad = e > lp
+        extra = np.where(bad, np.ceil(np.sqrt(e / lp) * 1.05) - 1.0, 0.0)
+        active = ids.size
+        cost = np.bincount(seg, 1.0 + extra, minlength=active)
+        previous = best[ids]
+        improved = cost < previous
+        stalled = cost > previous * (1.0 - _GAIN)  # never on the first pass (inf)
+        best[ids[improved]] = cost[improved]
+        take = improved[seg]
+        new = (ids[seg[take]], a[take], b[take], Q[:, :, take], e[take])
+        if chosen is None:
+            chosen = new
+        else:
+            replaced = np.zeros(nseg, dtype=bool)
+            replaced[ids[improved]] = True
+            stay = ~replaced[chosen[0]]
+            chosen = (
+                np.concatenate((chosen[0][stay], new[0])),
+                np.concatenate((chosen[1][stay], new[1])),
+                np.concatenate((chosen[2][stay], new[2])),
+                np.concatenate((chosen[3][:, :, stay], new[3]), axis=2),
+                np.concatenate((chosen[4][stay], new[4])),
+            )
+        if it == _BALANCE:
+            break
+        failing = np.bincount(seg, bad, minlength=active) > 0
+        need = np.bincount(seg, np.sqrt(e / lp), minlength=active)
+        pieces = np.bincount(seg, minlength=active)
+        go = ~stalled & (failing | (np.maximum(np.ceil(need - 1e-9), 1.0) < pieces))
+        if not np.any(go):
+            break
+        keep = go[seg]
+        renumber = np.cumsum(go) - 1
+        seg = renumber[seg[keep]]
+        ids = ids[go]
+        lim = lim[go]
+        HTa = HTa[:, :, go]
+        seg, a, b = _redistribute(seg, a[keep], b[keep], e[keep], lim[seg], ids.size)
+    assert chosen is not None
+    return chosen
+
+
 def _flatten_segments(
-    H: FloatArray, tol: float, limit: float
+    H: FloatArray, tol: float, limit: FloatArray, name: Callable[[int], str]
 ) -> tuple[IntArray, FloatArray, FloatArray, FloatArray]:
     """Pieces ``(seg, a, b)`` sorted along the curve, with their control points, each
-    within ``limit`` of its chord (``limit`` is ``tol`` less the rounding margin)."""
+    within ``limit[seg]`` of its chord (``limit`` per segment: ``tol`` less the rounding
+    margin of its curve). ``name(seg)`` names the curve of a segment in errors."""
     HT = np.ascontiguousarray(H.transpose(1, 2, 0))
-    seg, a, b = _initial(H, tol)
-    # equidistribution passes; keep the cut with the fewest pieces after the first round
-    # of splitting (a cusp can make the passes oscillate), and stop once a pass gains less
-    # than _GAIN of that count: each pass bounds every piece, the costliest step
-    best: tuple[float, IntArray, FloatArray, FloatArray, FloatArray, FloatArray] | None = None
-    for it in range(_BALANCE + 1):
-        Q = _pieces(HT, seg, a, b)
-        e = _bounds_t(Q)
-        bad = e > limit
-        cost = seg.size + float(np.sum(np.ceil(np.sqrt(e[bad] / limit) * 1.05) - 1.0))
-        stalled = best is not None and cost > best[0] * (1.0 - _GAIN)
-        if best is None or cost < best[0]:
-            best = (cost, seg, a, b, Q, e)
-        if it == _BALANCE or stalled:
-            break
-        if not np.any(bad):
-            # all pass: go on only if equidistributing would merge pieces
-            need = np.bincount(seg, np.sqrt(e / limit), minlength=H.shape[0])
-            if np.sum(np.maximum(np.ceil(need - 1e-9), 1.0)) >= seg.size:
-                break
-        seg, a, b = _redistribute(seg, a, b, e, limit, H.shape[0])
-    assert best is not None
-    _, seg, a, b, Q, e = best  # the first round reuses the best pass's pieces and bounds
+    seg, a, b, Q, e = _balance(H, HT, tol, limit)  # the first round reuses these bounds
     done_seg: list[IntArray] = []
     done_a: list[FloatArray] = []
     done_b: list[FloatArray] = []
@@ -392,7 +455,8 @@ def _flatten_segments(
         if round_ > 0:
             Q = _pieces(HT, seg, a, b)
             e = _bounds_t(Q)
-        ok = e <= limit
+        lp = limit[seg]
+        ok = e <= lp
         done_seg.append(seg[ok])
         done_a.append(a[ok])
         done_b.append(b[ok])
@@ -400,7 +464,7 @@ def _flatten_segments(
         if np.all(ok):
             break
         bad = ~ok
-        parts = np.clip(np.ceil(np.sqrt(e[bad] / limit) * 1.05), 2, _MAX_SPLIT).astype(np.intp)
+        parts = np.clip(np.ceil(np.sqrt(e[bad] / lp[bad]) * 1.05), 2, _MAX_SPLIT).astype(np.intp)
         s0, a0, b0 = seg[bad], a[bad], b[bad]
         rep = np.repeat(np.arange(s0.size), parts)
         first = np.concatenate(([0], np.cumsum(parts)[:-1]))
@@ -410,15 +474,16 @@ def _flatten_segments(
         a = a0[rep] + width * (k / parts[rep])
         b = np.where(k + 1 == parts[rep], b0[rep], a0[rep] + width * ((k + 1) / parts[rep]))
         if np.any(b <= a):
+            where = name(int(seg[np.flatnonzero(b <= a)[0]]))
             raise ParameterError(
-                f"tol = {tol} cannot be met: pieces of the curve shrink below the "
+                f"tol = {tol} cannot be met: pieces of {where} shrink below the "
                 "floating-point resolution of the parameter before their chords are "
                 "within tol (tol is too small for the size of the curve)"
             )
     else:
         raise ParameterError(
-            f"tol = {tol} could not be met in {_ROUNDS} rounds of subdivision "
-            "(tol is too small for the size of the curve)"
+            f"tol = {tol} could not be met for {name(int(seg[0]))} in {_ROUNDS} rounds of "
+            "subdivision (tol is too small for the size of the curve)"
         )
     S = np.concatenate(done_seg)
     A_ = np.concatenate(done_a)
@@ -486,46 +551,140 @@ def flatten(curve: Any, tol: float) -> Polyline:
     array([[0., 0.],
            [3., 0.]])
     """
+    value = _validate.real(tol, "tol", positive=True)
+    H, brk, limit = _prepare(curve, value, "curve")
+    seg, a, b, Q = _flatten_segments(H, value, np.full(H.shape[0], limit), lambda s: "the curve")
+    return _assemble(seg, a, b, Q, [brk])[0]
+
+
+def flatten_curves(curves: Sequence[Any], tol: float) -> list[Polyline]:
+    r""":func:`flatten` of many curves at once: the same polylines, in one vectorized run.
+
+    Every segment of every curve is flattened on its own (its cuts, passes and
+    refinement depend on that segment alone), so the result is exactly
+    ``[flatten(c, tol) for c in curves]``; but the work is vectorized over all segments of
+    all curves of one degree and dimension together, which for many small curves (the
+    paths of a drawing, the glyphs of a font) is far faster than one call per curve
+    (``benchmarks/flatten.py``).
+
+    Parameters
+    ----------
+    curves : sequence of Curve
+        Kernel curves, of any mix of degrees, dimensions and rational or not.
+    tol : float
+        The distance bound, ``> 0``, for every curve.
+
+    Returns
+    -------
+    list of Polyline
+        One per curve, in order, as :func:`flatten` returns them.
+
+    Raises
+    ------
+    ~casteljau.errors.ParameterError
+        As :func:`flatten`, naming the curve (``curves[i]``).
+
+    Examples
+    --------
+    >>> from casteljau import BezierCurve
+    >>> arcs = [BezierCurve([[0.0, 0.0], [1.0, h], [2.0, 0.0]]) for h in (0.5, 1.0, 2.0)]
+    >>> [len(line) for line in flatten_curves(arcs, 0.01)]
+    [6, 8, 10]
+    >>> all(np.array_equal(line.points, flatten(c, 0.01).points)
+    ...     for c, line in zip(arcs, flatten_curves(arcs, 0.01)))
+    True
+    """
+    value = _validate.real(tol, "tol", positive=True)
+    if isinstance(curves, (str, bytes)) or not hasattr(curves, "__len__"):
+        raise ParameterError(
+            f"curves must be a sequence of casteljau Curves, got {_validate._describe(curves)}"
+        )
+    prepared = [_prepare(c, value, f"curves[{i}]") for i, c in enumerate(curves)]
+    lines: list[Polyline | None] = [None] * len(prepared)
+    groups: dict[tuple[int, ...], list[int]] = {}
+    for i, (H, _, _) in enumerate(prepared):
+        groups.setdefault(H.shape[1:], []).append(i)
+    for members in groups.values():
+        H = np.concatenate([prepared[i][0] for i in members])
+        counts = np.array([prepared[i][0].shape[0] for i in members])
+        offsets = np.concatenate(([0], np.cumsum(counts)))
+        limit = np.repeat([prepared[i][2] for i in members], counts)
+
+        def name(s: int, members: list[int] = members, offsets: IntArray = offsets) -> str:
+            return f"curves[{members[int(np.searchsorted(offsets, s, side='right')) - 1]}]"
+
+        seg, a, b, Q = _flatten_segments(H, value, limit, name)
+        for i, line in zip(members, _assemble(seg, a, b, Q, [prepared[i][1] for i in members]),
+                           strict=True):
+            lines[i] = line
+    return [line for line in lines if line is not None]
+
+
+def _prepare(curve: Any, tol: float, name: str) -> tuple[FloatArray, FloatArray, float]:
+    """A curve's homogeneous Bezier segments ``(nseg, n + 1, dim + 1)``, its breaks and
+    its ``limit`` (``tol`` less the rounding margin), or the error naming it."""
     from ..curves.base import Curve
 
     if not isinstance(curve, Curve):
-        raise ParameterError(
-            f"curve must be a casteljau Curve, got {_validate._describe(curve)}"
-        )
-    value = _validate.real(tol, "tol", positive=True)
+        raise ParameterError(f"{name} must be a casteljau Curve, got {_validate._describe(curve)}")
     segments, breaks = curve._segments(0, True)
     H = np.ascontiguousarray(segments, dtype=np.float64)
     brk = np.asarray(breaks, dtype=np.float64)
     scale = float(np.max(np.abs(curve.control_points)))
-    limit = value - 64.0 * _EPS * scale
-    if not limit > 0.5 * value:
+    limit = tol - 64.0 * _EPS * scale
+    if not limit > 0.5 * tol:
         raise ParameterError(
-            f"tol must exceed the floating-point resolution of the curve's coordinates "
+            f"tol must exceed the floating-point resolution of the coordinates of {name} "
             f"(about {128.0 * _EPS * scale:.3g} for control points up to {scale:.3g}), "
-            f"got {value}"
+            f"got {tol}"
         )
-    seg, a, b, Q = _flatten_segments(H, value, limit)
-    nseg = H.shape[0]
+    return H, brk, limit
+
+
+def _assemble(
+    seg: IntArray,
+    a: FloatArray,
+    b: FloatArray,
+    Q: FloatArray,
+    breaks: list[FloatArray],
+) -> list[Polyline]:
+    """The polylines of curves flattened together: ``breaks[i]`` the breaks of curve
+    ``i``, whose segments are numbered on from those of the curves before it; the pieces
+    sorted by segment and along it, with their control points ``Q (n + 1, dim + 1, m)``."""
+    nseg = np.array([brk.size - 1 for brk in breaks])
+    curve = np.repeat(np.arange(nseg.size), nseg)  # the curve of every segment
+    brk = np.concatenate(breaks)  # segment s of the batch starts at brk[s + curve[s]]
     start = Q[0].T
     end = Q[-1].T
-    lo = brk[seg]
-    width = brk[seg + 1] - lo
+    lo_index = seg + curve[seg]
+    lo = brk[lo_index]
+    width = brk[lo_index + 1] - lo
     t_start = np.where(a == 0.0, lo, lo + a * width)
     last = np.ones(seg.size, dtype=bool)
     last[:-1] = seg[1:] != seg[:-1]
-    # a segment's end is a vertex of its own unless the next segment starts there
+    # a segment's end is a vertex of its own unless the next segment, of the same curve,
+    # starts there
     nxt = np.flatnonzero(last)[:-1] + 1
+    nxt = nxt[curve[seg[nxt]] == curve[seg[nxt - 1]]]
     joined = np.zeros(seg.size, dtype=bool)
     joined[nxt - 1] = np.all(end[nxt - 1] == start[nxt], axis=1)
-    extra = last & ~joined
+    extra = last & ~joined  # always at a curve's last segment: its end point
     count = seg.size + int(np.count_nonzero(extra))
     position = np.arange(seg.size) + np.concatenate(([0], np.cumsum(extra)[:-1]))
-    H_out = np.empty((count, H.shape[2]))
+    H_out = np.empty((count, Q.shape[1]))
     t_out = np.empty(count)
     H_out[position] = start
     t_out[position] = t_start
     H_out[position[extra] + 1] = end[extra]
-    t_out[position[extra] + 1] = brk[seg[extra] + 1]
-    t_out[-1] = brk[nseg]
+    t_out[position[extra] + 1] = brk[lo_index[extra] + 1]
     points = H_out[:, :-1] / H_out[:, -1:]
-    return Polyline._new(points, False, t_out)
+    if len(breaks) == 1:
+        return [Polyline._new(points, False, t_out)]
+    # the vertices of curve i: from its first piece's vertex to its last end vertex
+    first_piece = np.searchsorted(seg, np.concatenate(([0], np.cumsum(nseg)[:-1])))
+    begin = position[first_piece]
+    stop = np.append(begin[1:], count)
+    return [
+        Polyline._new(points[i:j].copy(), False, t_out[i:j].copy())
+        for i, j in zip(begin.tolist(), stop.tolist(), strict=True)
+    ]
