@@ -42,8 +42,11 @@ density :math:`\rho(t) = \sqrt{|C''_\perp(t)| / (8\, tol)}`: the same quantity L
 "Flattening quadratic Béziers" (kurbo) integrates in closed form for parabolas. Here
 :math:`\rho` is sampled on every segment at once, integrated (trapezoid rule), and each
 segment is cut into :math:`\lceil \int \rho \rceil` pieces of equal :math:`\int \rho`
-(rational segments included, through the quotient rule). Then the bound above is
-checked on all pieces at once; every piece that fails is cut into
+(rational segments included, through the quotient rule). Equidistribution passes then
+move each segment's cuts to equal increments of :math:`\sqrt{E / tol}` (the bound's own
+estimate of the pieces each piece needs), at most six, each segment on its own and until a
+pass gains it less than 1 % of its pieces; every segment keeps its best pass. Then the
+bound above is checked on all pieces at once; every piece that fails is cut into
 :math:`\lceil \sqrt{E / tol} \rceil` equal parts (the error shrinks like :math:`h^2`) and
 checked again, round after round, until every piece passes. No piece is accepted
 without the bound, so the guarantee does not depend on the estimate.
