@@ -396,3 +396,20 @@ def test_flatten_curves_validation():
     huge = BezierCurve([[0.0, 0.0], [1e12, 1e12], [2e12, 0.0]])
     with pytest.raises(ParameterError, match=r"resolution of the coordinates of curves\[1\]"):
         flatten_curves([curve, huge], 1e-6)
+
+
+def test_segment_cumsum_restarts_and_is_position_independent():
+    import importlib
+
+    # the module (the package's name "flatten" is the function)
+    impl = importlib.import_module("casteljau.tessellate.flatten")
+    rng = np.random.default_rng(3)
+    counts = np.array([1, 2, 3, 7, 8, 9, 4095, 4096, 4097, 10000, 1, 5])
+    values = rng.random(counts.sum())
+    first = np.zeros(values.size, dtype=bool)
+    starts = np.concatenate(([0], np.cumsum(counts)[:-1]))
+    first[starts] = True
+    got = impl._segment_cumsum(values, first)
+    for s, c in zip(starts, counts, strict=True):
+        # the bits of a cumsum of the segment alone
+        assert np.array_equal(got[s : s + c], np.cumsum(values[s : s + c]))

@@ -363,13 +363,18 @@ def _segment_cumsum(values: FloatArray, first: NDArray[np.bool_]) -> FloatArray:
     """Running sums of ``values`` restarted where ``first`` is set (each segment's values
     contiguous), every segment's sums from its own values alone: the same bits wherever
     the segment sits (a global ``cumsum`` less its prefix rounds with the prefix's size).
-    Segments are bucketed by length, a power of two each, one padded 2-D sum a bucket."""
+    Segments are bucketed by length, a power of two each, one padded 2-D sum a bucket;
+    the long ones (``_BLOCK`` values or more, so few) one by one, without padding."""
     starts = np.flatnonzero(first)
     counts = np.diff(np.append(starts, values.size))
     width = np.left_shift(1, np.ceil(np.log2(counts)).astype(np.intp))
     out = np.empty_like(values)
     for w in np.unique(width):
         rows = np.flatnonzero(width == w)
+        if w >= _BLOCK:
+            for start, count in zip(starts[rows].tolist(), counts[rows].tolist(), strict=True):
+                np.cumsum(values[start : start + count], out=out[start : start + count])
+            continue
         index = starts[rows, None] + np.arange(w)
         valid = np.arange(w) < counts[rows, None]
         block = np.where(valid, values[np.minimum(index, values.size - 1)], 0.0)
