@@ -194,6 +194,7 @@ class _Speed:
         self.W = None if W is None else np.ascontiguousarray(W)
         self.nseg = self.P.shape[1]
         self.rule = _rule_bases(self.P.shape[0] - 1, None if W is None else W.shape[0] - 1)
+        self._roots: tuple[FloatArray, FloatArray] | None = None
 
     @classmethod
     def polynomial(cls, segments: FloatArray) -> _Speed:
@@ -237,16 +238,32 @@ class _Speed:
             out /= np.einsum("mkj,jm->mk", BW, self.W[:, seg])
         return out
 
+    def branch_points(self) -> tuple[FloatArray, FloatArray]:
+        """:func:`_branch_points` of the whole segments, ``(nseg, r)`` each, computed once
+        per model: every interval of a segment takes its roots from them."""
+        if self._roots is None:
+            self._roots = _branch_points(self.P)
+        return self._roots
+
     def tasks(self, seg: IntArray, a: FloatArray | None, b: FloatArray | None) -> _PolyTasks:
-        """Tasks for the local intervals ``[a, b]`` (whole segments when ``None``)."""
+        """Tasks for the local intervals ``[a, b]`` (whole segments when ``None``), with the
+        roots of their speed polynomials: the segments' own, mapped to each interval's
+        parameter :math:`(z - a) / (b - a)` (a root does not move under the affine change,
+        so the eigenvalues are not computed again for every interval)."""
         full = seg.size == self.nseg and bool(np.all(seg == np.arange(self.nseg)))
         P = self.P if full else self.P[:, seg]
         W = None if self.W is None else (self.W if full else self.W[:, seg])
+        ra, rb = self.branch_points()
+        if not full:
+            ra, rb = ra[seg], rb[seg]
         if a is None or b is None:
-            return _PolyTasks(P, W, np.ones(seg.size), self.rule)
+            return _PolyTasks(P, W, np.ones(seg.size), self.rule, (ra, rb))
         P = _restrict(P, a, b)
         W = None if W is None else _restrict(W, a, b)
-        return _PolyTasks(P, W, b - a, self.rule)
+        h = b - a
+        with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+            roots = ((ra - a[:, None]) / h[:, None], rb / np.abs(h)[:, None])
+        return _PolyTasks(P, W, h, self.rule, roots)
 
 
 @lru_cache(maxsize=64)
@@ -266,8 +283,12 @@ class _PolyTasks:
         W: FloatArray | None,
         h: FloatArray,
         rule: tuple[FloatArray, FloatArray | None],
+        roots: tuple[FloatArray, FloatArray] | None = None,
     ) -> None:
         self.P, self.W, self.h, self.rule = P, W, h, rule
+        #: the roots of ``P`` in each task's own parameter, as :func:`_branch_points`
+        #: returns them, where already known (``None``: :func:`_regions` computes them)
+        self.roots = roots
 
     def __len__(self) -> int:
         return int(self.h.size)
@@ -285,7 +306,10 @@ class _PolyTasks:
 
     def slice(self, start: int, stop: int) -> _PolyTasks:
         W = None if self.W is None else self.W[:, start:stop]
-        return _PolyTasks(self.P[:, start:stop], W, self.h[start:stop], self.rule)
+        roots = None
+        if self.roots is not None:
+            roots = (self.roots[0][start:stop], self.roots[1][start:stop])
+        return _PolyTasks(self.P[:, start:stop], W, self.h[start:stop], self.rule, roots)
 
     def take(self, keep: NDArray[np.bool_]) -> _PolyTasks:
         W = None if self.W is None else self.W[:, keep]
@@ -552,7 +576,7 @@ def _regions(
     """
     P = tasks.P
     M = P.shape[1]
-    a, b = _branch_points(P)
+    a, b = _branch_points(P) if tasks.roots is None else tasks.roots
     with np.errstate(invalid="ignore"):
         near = np.isfinite(a) & np.isfinite(b) & (
             _rho(a, b, np.full_like(a, 0.5), np.full_like(a, 0.5)) < _NEAR
