@@ -165,11 +165,15 @@ def _restrict(C: FloatArray, a: FloatArray, b: FloatArray) -> FloatArray:
     ``C (r + 1, M)`` with their own ``a, b``): the blossom values :math:`C(a^{r-i} b^i)`."""
     r = C.shape[0] - 1
     out = np.empty_like(C)
+    # out[i]: r - i de Casteljau steps at a, then i at b; the steps at a are shared
+    at_a = [C]
+    for _ in range(r):
+        work = at_a[-1]
+        at_a.append(work[:-1] + a * (work[1:] - work[:-1]))
     for i in range(r + 1):
-        work = C
-        for step in range(r):
-            x = a if step < r - i else b
-            work = work[:-1] + x * (work[1:] - work[:-1])
+        work = at_a[r - i]
+        for _ in range(i):
+            work = work[:-1] + b * (work[1:] - work[:-1])
         out[i] = work[0]
     return out
 
