@@ -25,14 +25,18 @@ and :func:`rational_derivative`. Parameters on a knot belong to the span that st
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
-import scipy.sparse
 from numpy.typing import ArrayLike, NDArray
 
 from ..errors import DomainError, ParameterError
 from . import bernstein
 from .bernstein import CHUNK
 from .piecewise import derivative_segments as piecewise_derivative_segments
+
+if TYPE_CHECKING:  # scipy.sparse is imported where it is used: it costs 0.15-0.3 s to import
+    import scipy.sparse
 
 __all__ = [
     "basis_derivatives",
@@ -358,6 +362,8 @@ def design_matrix(
     m = flat.size
     cols = (spans[:, None] - p + np.arange(p + 1)).reshape(-1)
     indptr = np.arange(0, m * (p + 1) + 1, p + 1)
+    import scipy.sparse
+
     return scipy.sparse.csr_array((vals.reshape(-1), cols, indptr), shape=(m, n))
 
 

@@ -34,17 +34,20 @@ net at once.
 
 from __future__ import annotations
 
+import sys
 from collections.abc import Callable
 from math import comb, factorial, prod
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-import scipy.sparse
 from numpy.typing import ArrayLike, NDArray
 
 from .. import _jit
 from . import bernstein as _bern
 from . import bspline as _bs
+
+if TYPE_CHECKING:  # scipy.sparse is imported where it is used: it costs 0.15-0.3 s to import
+    import scipy.sparse
 
 __all__ = [
     "along_u",
@@ -204,7 +207,16 @@ def basis_matrix(
         np.put_along_axis(B, cols, values, axis=1)
         return B
     indptr = np.arange(0, m * width + 1, width)
+    import scipy.sparse
+
     return scipy.sparse.csr_array((values.reshape(-1), cols.reshape(-1), indptr), shape=(m, n))
+
+
+def issparse(x: Any) -> bool:
+    """Whether ``x`` is a scipy sparse array or matrix, without importing scipy.sparse
+    (nothing is sparse before it has been imported)."""
+    sparse = sys.modules.get("scipy.sparse")
+    return sparse is not None and bool(sparse.issparse(x))
 
 
 # ---------------------------------------------------------------------- evaluation
@@ -262,7 +274,7 @@ def evaluate_grid(
     result = np.empty(shape) if out is None else _grid_out(out, shape)
     target = result.reshape(nb, mu, width)
     kernels = None
-    if n_u <= 4 and not scipy.sparse.issparse(Bu) and not scipy.sparse.issparse(Bv):
+    if n_u <= 4 and not issparse(Bu) and not issparse(Bv):
         kernels = _jit.kernels("casteljau.algorithms._tensor_jit")
     if kernels is not None:
         # compiled (numba): W[b, i, (v, d)] = sum_j Bv[v, j] P[b, i, j, d], C-contiguous,
@@ -275,7 +287,7 @@ def evaluate_grid(
             A = np.concatenate([A, np.zeros((mu, 4 - n_u))], axis=1)
         kernels.grid_rows4(A, W, target)
         return result
-    if scipy.sparse.issparse(Bv):
+    if issparse(Bv):
         # W[b, i, (v, d)] = sum_j Bv[v, j] P[b, i, j, d]
         cols = flat.transpose(2, 0, 1, 3).reshape(n_v, nb * n_u * dim)
         W = np.asarray(Bv @ cols).reshape(mv, nb, n_u, dim).transpose(1, 2, 0, 3)
@@ -285,7 +297,7 @@ def evaluate_grid(
         Q = flat.transpose(0, 2, 3, 1).reshape(nb, n_v, dim * n_u)
         WT = np.matmul(np.asarray(Bv, dtype=np.float64), Q).reshape(nb, width, n_u)
         W2 = WT.transpose(0, 2, 1)  # (nb, n_u, width), each factor in Fortran order
-    if scipy.sparse.issparse(Bu):
+    if issparse(Bu):
         for b in range(nb):
             target[b] = Bu @ W2[b]
     else:

@@ -19,18 +19,18 @@ and export are the kernel's. The systems are solved as banded (``scipy.linalg``)
 
 from __future__ import annotations
 
-from typing import NamedTuple
+from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
-import scipy.linalg
-import scipy.sparse
-import scipy.sparse.linalg
 from numpy.typing import ArrayLike, NDArray
 
 from .. import _validate
 from ..algorithms.bspline import basis_derivatives, basis_functions, design_matrix
 from ..curves.bspline import BSplineCurve
 from ..errors import ControlPointsError, DegreeError, KnotVectorError, ParameterError
+
+if TYPE_CHECKING:  # scipy.linalg and scipy.sparse are imported where used (0.2-0.4 s)
+    import scipy.sparse
 
 __all__ = [
     "FitInfo",
@@ -280,6 +280,8 @@ def _solve_rows(n: int, blocks: list[Rows], rhs: FloatArray) -> FloatArray:
     other blocks (derivative conditions, of size ``h**-nu``) are first equilibrated by
     powers of two, exactly, so that pivoting compares like with like.
     """
+    import scipy.linalg
+
     b = np.array(rhs, dtype=np.float64, order="F")
     blocks = list(blocks)
     if len(blocks) > 1:
@@ -331,6 +333,9 @@ def _solve_rows(n: int, blocks: list[Rows], rhs: FloatArray) -> FloatArray:
 
 def _interpolate_periodic(loop: FloatArray, t: FloatArray, p: int) -> BSplineCurve:
     """The periodic B-spline of degree ``p`` through the loop ``(N + 1, dim)`` at ``t``."""
+    import scipy.sparse
+    import scipy.sparse.linalg
+
     nseg = loop.shape[0] - 1
     knots = _periodic_knots(t, p)
     ncp = nseg + p
@@ -577,6 +582,9 @@ def _approximation_knots(t: FloatArray, nc: int, p: int, rule: str) -> FloatArra
 
 def _banded_normal_solve(A: scipy.sparse.csr_array, w: FloatArray, R: FloatArray) -> FloatArray:
     r"""Solve :math:`(A^T W A) x = A^T W R` by banded Cholesky (``solveh_banded``)."""
+    import scipy.linalg
+    import scipy.sparse
+
     n = A.shape[1]
     Aw = A.copy()
     Aw.data = Aw.data * np.repeat(w, np.diff(Aw.indptr))

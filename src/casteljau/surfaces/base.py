@@ -22,7 +22,6 @@ from collections.abc import Callable
 from typing import TYPE_CHECKING, Any, ClassVar, TypeVar
 
 import numpy as np
-import scipy.sparse
 from numpy.typing import ArrayLike, NDArray
 
 from .. import _validate, documents
@@ -364,7 +363,7 @@ class Surface(documents.Documented, ABC):
             P = self._control_points
             Bu0, Bv0 = self._matrix(0, uu, 0), self._matrix(1, vv, 0)
             Bu1, Bv1 = self._matrix(0, uu, 1), self._matrix(1, vv, 1)
-            if not any(scipy.sparse.issparse(B) for B in (Bu0, Bv0)):
+            if not any(_tensor.issparse(B) for B in (Bu0, Bv0)):
                 n, bad = _tensor.grid_normals(P[None], Bu0, Bu1, Bv0, Bv1, scale)
                 n, bad = n[0], bad[0]
                 if np.any(bad):
