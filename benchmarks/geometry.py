@@ -1,4 +1,5 @@
-"""Arc lengths of random cubic Bezier curves and CSS easing evaluations, against peers.
+"""Arc lengths of random cubic Bezier curves, CSS easing evaluations and constant-speed
+motion along a 3-D spline, against peers.
 
     uv run python benchmarks/geometry.py            # 100,000 cubics, 1,000,000 easings
     uv run python benchmarks/geometry.py --quick    # a smoke run (seconds)
@@ -281,6 +282,72 @@ def easing(args: argparse.Namespace) -> None:
     print()
 
 
+def motion(args: argparse.Namespace) -> None:
+    """Constant-speed motion along a 3-D curve: the cubic B-spline interpolating 20 random
+    points (17 Bezier segments), its arc-length parameterization (built once, tol 1e-10)
+    and ``parameter_at_length`` at many lengths, against ``splines.UnitSpeedAdapter`` over
+    the same segments (scipy ``quad`` and a root finder per length, in Python). Accuracy:
+    the length from 0 to each returned parameter, by scipy ``quad`` on the speed, against
+    the asked length."""
+    from scipy.integrate import quad
+
+    from casteljau.geometry import ArcLengthParameterization, parameter_at_length
+    from casteljau.interpolate import interpolate
+
+    rng = np.random.default_rng(args.seed + 2)
+    curve = interpolate(rng.random((20, 3)), degree=3)
+    total = curve.length()
+    s = np.linspace(0.0, total, args.motion_points)
+    t_build = best_of(lambda: ArcLengthParameterization(curve), args.repeat)
+    table = ArcLengthParameterization(curve)
+    t_eval = best_of(lambda: table.evaluate(s), args.repeat)
+    t_solve = best_of(lambda: parameter_at_length(curve, s), args.repeat)
+    segments = np.stack([b.control_points for b in curve.to_bezier_segments()])
+    print(f"constant-speed motion along a 3-D cubic B-spline through 20 points "
+          f"({segments.shape[0]} Bezier segments), {s.size:,} arc lengths")
+
+    def speed(t: float) -> float:
+        return float(np.linalg.norm(curve.evaluate(t, nu=1)))
+
+    breaks = np.unique(curve.knots)
+    check = rng.choice(s.size, size=min(args.motion_check, s.size), replace=False)
+
+    def arc(t: float) -> float:  # quad per knot span, so no integrand has a kink inside
+        ends = np.concatenate([breaks[breaks < t], [t]])
+        return sum(quad(speed, a, b, epsabs=0, epsrel=1e-13, limit=200)[0]
+                   for a, b in zip(ends[:-1], ends[1:], strict=True))
+
+    err_table = max(abs(arc(float(table.parameter(s[i]))) - s[i]) for i in check) / total
+    err_solve = max(abs(arc(float(parameter_at_length(curve, s[i]))) - s[i])
+                    for i in check) / total
+    print(f"{'method':52s} {'CPU':>10s}  {'max |L(t(s)) - s| / L':>22s}")
+    print(f"{'casteljau ArcLengthParameterization(curve), build':52s} {t_build * 1e3:8.1f} ms")
+    print(f"{'  .evaluate(s), every length':52s} {t_eval * 1e3:8.2f} ms  {err_table:22.1e}")
+    print(f"{'casteljau parameter_at_length(curve, s)':52s} {t_solve * 1e3:8.2f} ms  "
+          f"{err_solve:22.1e}")
+    try:
+        import splines
+    except ImportError:
+        print("splines: not installed")
+        print()
+        return
+    monomial = []  # each segment in the power basis of its own [0, 1]
+    for p in segments:
+        monomial.append([-p[0] + 3 * p[1] - 3 * p[2] + p[3], 3 * p[0] - 6 * p[1] + 3 * p[2],
+                         -3 * p[0] + 3 * p[1], p[0]])
+    peer_curve = splines.Monomial(monomial, grid=np.arange(segments.shape[0] + 1.0))
+    m = min(args.motion_peer, s.size)
+    start = time.process_time()
+    adapter = splines.UnitSpeedAdapter(peer_curve)
+    # (the last length itself makes its bisection fail: both ends of the same sign)
+    adapter.evaluate(np.linspace(0.0, adapter.grid[-1], m, endpoint=False))
+    t_peer = (time.process_time() - start) * s.size / m
+    print(f"{'splines UnitSpeedAdapter, build + evaluate':52s} {t_peer * 1e3:8.1f} ms  "
+          f"{'-':>22s}{'' if m == s.size else ' (scaled from ' + format(m, ',') + ')'}")
+    print(f"ratio (splines / casteljau build + evaluate): {t_peer / (t_build + t_eval):.1f}x")
+    print()
+
+
 def _mp_easing(points: tuple[float, float, float, float], x: float) -> float:
     import mpmath as mp
 
@@ -307,17 +374,20 @@ def main(argv: list[str] | None = None) -> int:
         args.curves, args.sample, args.bezier_subset, args.splines_subset = 500, 2, 50, 2
         args.easings, args.python_subset, args.repeat, args.hard = 10_000, 500, 1, 10
         args.tolerances = [1e-10, 1e-12]
+        args.motion_points, args.motion_check, args.motion_peer = 50, 3, 5
     else:
         args.curves, args.sample, args.bezier_subset, args.splines_subset = (
             100_000, 100, 10_000, 300
         )
         args.easings, args.python_subset, args.repeat, args.hard = 1_000_000, 100_000, 7, 400
         args.tolerances = [1e-8, 1e-10, 1e-12]
+        args.motion_points, args.motion_check, args.motion_peer = 1000, 20, 100
     print(f"python {platform.python_version()}, numpy {np.__version__}, "
           f"{platform.processor() or platform.machine()}, "
           f"OPENBLAS_NUM_THREADS={os.environ.get('OPENBLAS_NUM_THREADS')}\n")
     lengths(args)
     easing(args)
+    motion(args)
     return 0
 
 

@@ -452,6 +452,11 @@ def test_benchmark_quick_runs() -> None:
     )
     assert out.returncode == 0, out.stderr
     assert "ratio" in out.stdout
+    # the motion section: our errors against scipy quad are printed and small
+    assert "constant-speed motion" in out.stdout
+    errors = [float(line.split()[-1]) for line in out.stdout.splitlines()
+              if line.startswith(("  .evaluate(s)", "casteljau parameter_at_length"))]
+    assert len(errors) == 2 and max(errors) < 1e-9
 
 
 # ------------------------------------------------------- two cusps between the rule's nodes
